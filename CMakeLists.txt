@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.25)
+project(gridsph VERSION 0.1.0 LANGUAGES CXX)
+
+# ---- options --------------------------------------------------------------------------------
+include(CheckLanguage)
+check_language(CUDA)
+if(CMAKE_CUDA_COMPILER)
+  set(_cuda_default ON)
+else()
+  set(_cuda_default OFF)
+endif()
+option(GRIDSPH_CUDA "Build the CUDA backend (needs nvcc; runs only where a GPU is present)" ${_cuda_default})
+option(GRIDSPH_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(GRIDSPH_TESTS "Build the tests" ON)
+option(GRIDSPH_BENCH "Build the micro-benchmarks (Google Benchmark)" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+
+include(cmake/warnings.cmake)
+
+# ---- libraries ------------------------------------------------------------------------------
+# core: header-only physics shared by every backend.
+add_library(gridsph_core INTERFACE)
+target_include_directories(gridsph_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
+# host: everything but the backends' kernels (case files, output, measurements, run loop).
+file(GLOB GRIDSPH_HOST_SOURCES CONFIGURE_DEPENDS
+  src/case/*.cpp src/io/*.cpp src/measure/*.cpp src/sim/*.cpp src/cpu/*.cpp)
+add_library(gridsph_lib STATIC ${GRIDSPH_HOST_SOURCES})
+target_link_libraries(gridsph_lib PUBLIC gridsph_core OpenMP::OpenMP_CXX fmt::fmt
+                      nlohmann_json::nlohmann_json PkgConfig::TOMLPP)
+target_compile_definitions(gridsph_lib PUBLIC GRIDSPH_VERSION="${PROJECT_VERSION}")
+gridsph_warnings(gridsph_lib)
+if(GRIDSPH_NATIVE)
+  target_compile_options(gridsph_lib PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+endif()
+
+if(GRIDSPH_CUDA)
+  add_subdirectory(src/cuda)
+  target_compile_definitions(gridsph_lib PUBLIC GRIDSPH_HAVE_CUDA=1)
+  target_link_libraries(gridsph_lib PUBLIC gridsph_cuda)
+endif()
+
+# ---- program --------------------------------------------------------------------------------
+file(GLOB GRIDSPH_APP_SOURCES CONFIGURE_DEPENDS apps/gridsph/*.cpp)
+add_executable(gridsph ${GRIDSPH_APP_SOURCES})
+target_link_libraries(gridsph PRIVATE gridsph_lib CLI11::CLI11)
+gridsph_warnings(gridsph)
+
+# ---- tests and benchmarks -------------------------------------------------------------------
+if(GRIDSPH_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GRIDSPH_BENCH)
+  add_subdirectory(bench)
+endif()

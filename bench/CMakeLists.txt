@@ -1,0 +1,8 @@
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  file(GLOB GRIDSPH_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+  if(GRIDSPH_BENCH_SOURCES)
+    add_executable(gridsph_microbench ${GRIDSPH_BENCH_SOURCES})
+    target_link_libraries(gridsph_microbench PRIVATE gridsph_lib benchmark::benchmark_main)
+  endif()
+endif()

@@ -1,0 +1,41 @@
+#pragma once
+// Tait equation of state, eq. (14): p = B ((rho/rho0)^gamma - 1), B = c0^2 rho0 / gamma,
+// and the matching sound speed c = sqrt(dp/drho) = c0 (rho/rho0)^((gamma-1)/2).
+// gamma = 7 (the paper's value) takes an exact multiply-only path; any other gamma uses pow.
+// Negative pressure (rho < rho0, at the free surface where the summation density lacks
+// neighbours) is clamped to 0 when clamp is set: the fluid then carries no tension, which keeps
+// surface particles from clumping (the tensile instability). See docs/physics.md.
+#include "hd.hpp"
+
+namespace gridsph {
+
+template <class T>
+struct TaitEos {
+  T rho0, inv_rho0, B, c0, gamma;
+  bool gamma7;
+  bool clamp;
+
+  GRIDSPH_HD T ratio_pow(T x, T e) const {
+    if constexpr (sizeof(T) == sizeof(float)) return powf(x, e);
+    else return pow(x, e);
+  }
+  GRIDSPH_HD T pressure(T rho) const {
+    const T x = rho * inv_rho0;
+    T xg;
+    if (gamma7) {
+      const T x2 = x * x;
+      xg = x2 * x2 * x2 * x;
+    } else {
+      xg = ratio_pow(x, gamma);
+    }
+    T p = B * (xg - T(1));
+    return clamp && p < T(0) ? T(0) : p;
+  }
+  GRIDSPH_HD T sound_speed(T rho) const {
+    const T x = rho * inv_rho0;
+    if (gamma7) return c0 * x * x * x;
+    return c0 * ratio_pow(x, T(0.5) * (gamma - T(1)));
+  }
+};
+
+}  // namespace gridsph

@@ -1,0 +1,51 @@
+#pragma once
+// The cell grid shared by the neighbour search and the computational-grid precision mode.
+// Cells are cubes of edge cell_size (2h, the kernel support, plus a relative hair so that rounding
+// of a pair distance can never make a pair that is two cells apart count as neighbours).
+// Cell indices are counted from the domain's lower corner `origin`, so they stay small integers
+// however far the domain lies from the coordinate origin.
+#include <cstdint>
+
+#include "hd.hpp"
+#include "vec.hpp"
+
+namespace gridsph {
+
+template <int D>
+struct GridFrame {
+  double origin[D];     // lower corner of the domain [m], absolute
+  double cell_size;     // edge of one cell [m]
+  double inv_cell_size;
+  int n[D];             // cells per axis
+
+  GRIDSPH_HD int64_t cell_count() const {
+    int64_t c = 1;
+    for (int d = 0; d < D; ++d) c *= n[d];
+    return c;
+  }
+  // Linear index, x fastest, so the three x-neighbours of a cell are adjacent in memory and a
+  // row of candidate cells is one contiguous particle range.
+  GRIDSPH_HD int32_t linear(const Vec<D, int32_t>& c) const {
+    int32_t l = c[D - 1];
+    for (int d = D - 2; d >= 0; --d) l = l * n[d] + c[d];
+    return l;
+  }
+  GRIDSPH_HD Vec<D, int32_t> unlinear(int32_t l) const {
+    Vec<D, int32_t> c;
+    for (int d = 0; d < D; ++d) {
+      c[d] = l % n[d];
+      l /= n[d];
+    }
+    return c;
+  }
+  GRIDSPH_HD bool inside(const Vec<D, int32_t>& c) const {
+    for (int d = 0; d < D; ++d)
+      if (c[d] < 0 || c[d] >= n[d]) return false;
+    return true;
+  }
+};
+
+// Relative enlargement of the search cell over 2h (see above).
+constexpr double kCellMargin = 1.0 / (1 << 20);
+
+}  // namespace gridsph

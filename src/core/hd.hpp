@@ -1,0 +1,23 @@
+#pragma once
+// GRIDSPH_HD marks functions callable from both host and device code. Under nvcc it expands to
+// __host__ __device__, elsewhere to nothing, so the physics headers compile unchanged for CPU and CUDA.
+#if defined(__CUDACC__)
+#define GRIDSPH_HD __host__ __device__ __forceinline__
+#else
+#define GRIDSPH_HD inline
+#endif
+
+#include <cmath>
+
+namespace gridsph {
+// Precision-preserving math wrappers: sqrtf for float, sqrt for double, on host and device alike,
+// so a float policy never silently promotes to double through an overload.
+GRIDSPH_HD float gsqrt(float x) { return sqrtf(x); }
+GRIDSPH_HD double gsqrt(double x) { return sqrt(x); }
+GRIDSPH_HD float gfloor(float x) { return floorf(x); }
+GRIDSPH_HD double gfloor(double x) { return floor(x); }
+template <class T>
+GRIDSPH_HD T gmin(T a, T b) { return b < a ? b : a; }
+template <class T>
+GRIDSPH_HD T gmax(T a, T b) { return a < b ? b : a; }
+}  // namespace gridsph

@@ -1,0 +1,121 @@
+#pragma once
+// The SPH sums for one particle i, written once for every precision policy P and dimension D and
+// called per particle by both backends (an OpenMP loop on the CPU, one thread per particle on the
+// GPU). Each is a pure gather: it reads its neighbours and writes only particle i, in a fixed
+// order (cell order, then sorted order within a cell), so results do not depend on threading.
+#include "constants.hpp"
+#include "neighbour_rows.hpp"
+#include "particle_view.hpp"
+
+namespace gridsph {
+
+// Summation density, eq. (6): rho_i = sum_j m W(r_ij, h), over fluid and boundary particles
+// (self included). All particles carry the same mass, so h_ij = h and m_j = m.
+template <class P, int D>
+GRIDSPH_HD typename P::Real density_of(int i, const FluidView<P, D>& f, CellTable fc,
+                                       const BoundaryView<P, D>& b, CellTable bc,
+                                       const GridFrame<D>& g,
+                                       const Constants<typename P::Real, D>& k) {
+  using Real = typename P::Real;
+  const auto pi = P::template load<D>(f.x, f.cell, i);
+  const Vec<D, int32_t> ci = g.unlinear(f.lin[i]);
+  Real sum = Real(0);
+  const RowRanges<D> fr = candidate_rows<D>(g, ci, fc.start);
+  for (int r = 0; r < fr.count; ++r)
+    for (int j = fr.begin[r]; j < fr.end[r]; ++j) {
+      const auto rij = P::pair_vector(pi, P::template load<D>(f.x, f.cell, j), g);
+      sum += k.kernel.w(dot(rij, rij));
+    }
+  if (b.n > 0) {
+    const RowRanges<D> br = candidate_rows<D>(g, ci, bc.start);
+    for (int r = 0; r < br.count; ++r)
+      for (int j = br.begin[r]; j < br.end[r]; ++j) {
+        const auto rij = P::pair_vector(pi, P::template load<D>(b.x, b.cell, j), g);
+        sum += k.kernel.w(dot(rij, rij));
+      }
+  }
+  return k.mass * sum;
+}
+
+template <class Real, int D>
+struct ForceResult {
+  Vec<D, Real> a;  // acceleration
+  Real dt;         // this particle's stable time-step bound (before the Courant factor)
+};
+
+// Momentum equation (7) with artificial viscosity (8)-(13), boundary repulsion and gravity:
+//   dv_i/dt = - sum_j m (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W(r_ij) + f_wall + g
+// Fluid neighbours contribute as in (7). A boundary neighbour j mirrors particle i (p_j = p_i,
+// rho_j = rho_i, c_j = c_i) and is at rest, so the wall supplies the pressure support that the
+// missing fluid would have supplied; the Lennard-Jones repulsion (boundary_force.hpp) stops any
+// particle that still comes closer than r0.
+// The time-step bound combines the force and viscous conditions of Monaghan (1992):
+//   dt_i = min( sqrt(h/|a_i|), h / (c_i + 0.6 (alpha c_i + beta max_j |mu_ij|)) ).
+template <class P, int D>
+GRIDSPH_HD ForceResult<typename P::Real, D> force_of(int i, const FluidView<P, D>& f, CellTable fc,
+                                                      const BoundaryView<P, D>& b, CellTable bc,
+                                                      const GridFrame<D>& g,
+                                                      const Constants<typename P::Real, D>& k) {
+  using Real = typename P::Real;
+  using Vel = typename P::Vel;
+  const auto pi = P::template load<D>(f.x, f.cell, i);
+  const Vec<D, int32_t> ci = g.unlinear(f.lin[i]);
+  Vec<D, Vel> vi;
+  for (int d = 0; d < D; ++d) vi[d] = f.v[d][i];
+  const Real rho_i = f.rho[i];
+  const Real p_i = f.p[i];
+  const Real pr_i = p_i / (rho_i * rho_i);
+  const Real c_i = k.eos.sound_speed(rho_i);
+
+  Vec<D, Real> acc = zero_vec<D, Real>();
+  Real max_mu = Real(0);
+
+  const RowRanges<D> fr = candidate_rows<D>(g, ci, fc.start);
+  for (int r = 0; r < fr.count; ++r)
+    for (int j = fr.begin[r]; j < fr.end[r]; ++j) {
+      const auto rij = P::pair_vector(pi, P::template load<D>(f.x, f.cell, j), g);
+      const Real r2 = dot(rij, rij);
+      Vec<D, Real> vij;
+      for (int d = 0; d < D; ++d) vij[d] = Real(vi[d] - f.v[d][j]);
+      const Real rho_j = f.rho[j];
+      const Real vr = dot(vij, rij);
+      const Real mu = k.visc.mu(vr, r2);
+      const Real cbar = Real(0.5) * (c_i + k.eos.sound_speed(rho_j));
+      const Real rhobar = Real(0.5) * (rho_i + rho_j);
+      const Real pi_ij = k.visc.pi(vr, mu, cbar, rhobar);
+      const Real fw = k.kernel.grad_factor(r2);  // 0 outside the support; finite (and r_ij = 0) for j = i
+      const Real s = -k.mass * (pr_i + f.p[j] / (rho_j * rho_j) + pi_ij) * fw;
+      for (int d = 0; d < D; ++d) acc[d] += s * rij[d];
+      const Real amu = fw != Real(0) ? (mu < Real(0) ? -mu : mu) : Real(0);
+      max_mu = gmax(max_mu, amu);
+    }
+  if (b.n > 0) {
+    const RowRanges<D> br = candidate_rows<D>(g, ci, bc.start);
+    for (int r = 0; r < br.count; ++r)
+      for (int j = br.begin[r]; j < br.end[r]; ++j) {
+        const auto rij = P::pair_vector(pi, P::template load<D>(b.x, b.cell, j), g);
+        const Real r2 = dot(rij, rij);
+        Vec<D, Real> vij;
+        for (int d = 0; d < D; ++d) vij[d] = Real(vi[d]);
+        const Real vr = dot(vij, rij);
+        const Real mu = k.visc.mu(vr, r2);
+        const Real pi_ij = k.visc.pi(vr, mu, c_i, rho_i);
+        const Real fw = k.kernel.grad_factor(r2);
+        const Real s = -k.mass * (pr_i + pr_i + pi_ij) * fw + k.wall.factor(r2);
+        for (int d = 0; d < D; ++d) acc[d] += s * rij[d];
+        const Real amu = fw != Real(0) ? (mu < Real(0) ? -mu : mu) : Real(0);
+        max_mu = gmax(max_mu, amu);
+      }
+  }
+  for (int d = 0; d < D; ++d) acc[d] += k.gravity[d];
+
+  ForceResult<Real, D> out;
+  out.a = acc;
+  const Real amag = gsqrt(dot(acc, acc));
+  const Real dt_f = amag > Real(0) ? gsqrt(k.h / amag) : Real(1e30);
+  const Real dt_v = k.h / (c_i + Real(0.6) * (k.visc.alpha * c_i + k.visc.beta * max_mu));
+  out.dt = gmin(dt_f, dt_v);
+  return out;
+}
+
+}  // namespace gridsph

@@ -1,0 +1,25 @@
+#pragma once
+// Physical and numerical constants of one run, in double, as derived from a case file.
+// Plain aggregate: copied by value to the GPU and converted once to each policy's arithmetic type
+// (see constants.hpp), so no kernel ever reads a double it does not need.
+namespace gridsph {
+
+struct PhysicsParams {
+  double dx = 0;             // initial particle spacing [m]
+  double h = 0;              // smoothing length [m]; kernel support is 2h
+  double mass = 0;           // particle mass [kg] (per unit length^(3-D) in 1D/2D)
+  double rho0 = 1000;        // reference density [kg/m^D]
+  double c0 = 0;             // reference speed of sound [m/s]
+  double gamma = 7;          // Tait exponent, eq. (14)
+  double B = 0;              // Tait stiffness c0^2 rho0 / gamma [Pa]
+  double alpha = 1.0;        // artificial viscosity, eq. (8)
+  double beta = 1.0;         // artificial viscosity, eq. (8)
+  double phi = 0;            // the small length of eq. (9), default 0.1 h [m]
+  double gravity[3] = {0, 0, 0};  // [m/s^2]
+  double wall_D = 0;         // boundary repulsion strength D [m^2/s^2]
+  double wall_r0 = 0;        // boundary repulsion range r0 [m]
+  bool clamp_negative_pressure = true;  // p = max(p, 0): no tension at the free surface
+  double courant = 0.2;      // dt = courant * min(dt_force, dt_viscous)
+};
+
+}  // namespace gridsph

@@ -1,0 +1,87 @@
+#pragma once
+// A case as read from a TOML case file, after validation, in the case's own frame (origin not
+// yet applied) and in SI units. Filled by case/case_reader, turned into particles by
+// case/particle_builder. Fixed-size arrays hold D = 1..3 components; only the first `dim` count.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gridsph {
+
+using Vec3d = std::array<double, 3>;
+
+struct Box {
+  Vec3d min{0, 0, 0};
+  Vec3d max{0, 0, 0};
+};
+
+// A tank: boundary particles in `layers` lattice layers around the inner box (open at the top,
+// i.e. the +y side in 2D and +z side in 3D, when open_top). layers = 0 means ceil(2h/dx).
+struct TankSpec {
+  Box inner;
+  int layers = 0;
+  bool open_top = true;
+};
+
+struct ProbeSpec {
+  std::string name;  // column "p_<name>" in gauges.csv
+  Vec3d position{0, 0, 0};  // case frame [m]
+};
+
+struct GaugeSpec {
+  double a = 0;                   // length scale of the dam break [m] (column width); 0: no Z/H/T
+  double front_min_neighbours = 4;  // a fluid particle counts for the front with >= this many fluid neighbours within 2h
+  double column_band = 0;         // h_column is measured over x in [wall_x, wall_x + band]; 0: 2*dx
+  double column_wall_x = 0;       // x of the back wall, case frame [m]
+  std::vector<ProbeSpec> probes;
+};
+
+struct PhysicsSpec {
+  double rho0 = 1000.0;
+  Vec3d gravity{0, -9.81, 0};  // default points down the last axis (set by the reader per dim)
+  double c0_factor = 10.0;     // c0 = c0_factor * sqrt(|g| H_max)
+  double c0 = 0;               // > 0 overrides c0_factor
+  double h_max = 0;            // fluid height for c0; 0: the height of the fluid blocks
+  double gamma = 7.0;
+  double alpha = 1.0;
+  double beta = 1.0;
+  double phi_factor = 0.1;     // phi = phi_factor * h
+  bool clamp_negative_pressure = true;
+  double wall_D = 0;           // 0: 5 |g| H_max (Monaghan 1994)
+  double wall_r0_factor = 1.0; // r0 = wall_r0_factor * dx
+};
+
+struct TimeSpec {
+  double t_end = 1.0;
+  double courant = 0.2;
+  double dt = 0;               // > 0: fixed time step
+  double output_interval = 0.01;  // gauges every interval (exact times)
+  int frame_every = 1;         // a particle frame every N-th output time; 0: no frames
+  double checkpoint_interval = 0;  // > 0: also write a checkpoint every interval of simulated time
+};
+
+struct RunSpec {
+  std::string precision = "double";  // double | single | grid | gridf
+  std::string backend = "cpu";       // cpu | cuda
+  int threads = 0;                   // 0: OpenMP default
+};
+
+struct CaseConfig {
+  std::string source;          // file the case came from (for messages), or "<builtin>"
+  std::string name = "case";
+  int dim = 2;
+  Vec3d origin{0, 0, 0};       // translation of the whole case [m]
+  Box domain;                  // particles leaving it stop the run
+  double dx = 0;
+  double h_factor = 1.3;       // h = h_factor * dx
+  std::vector<Box> fluid;
+  std::optional<TankSpec> tank;
+  std::vector<Box> walls;      // extra boundary blocks, filled with boundary particles
+  PhysicsSpec physics;
+  TimeSpec time;
+  RunSpec run;
+  GaugeSpec gauges;
+};
+
+}  // namespace gridsph

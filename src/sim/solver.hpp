@@ -1,0 +1,75 @@
+#pragma once
+// The one interface the run loop sees. A Solver is one backend (cpu, cuda) x one precision
+// policy x one dimension, made by make_solver(); the loop drives it through the steps of the
+// paper's Fig. 1 and never sees a policy type.
+#include <iosfwd>
+#include <stdexcept>
+#include <memory>
+#include <string>
+
+#include "sim/snapshot.hpp"
+#include "sim/solver_setup.hpp"
+
+namespace gridsph {
+
+// Wall-clock seconds spent in each phase since construction (or the last reset).
+struct PhaseTimes {
+  double search = 0;     // cell binning, sort and reorder
+  double density = 0;    // summation density and EOS
+  double forces = 0;     // momentum equation, boundary force, gravity, time-step bound
+  double integrate = 0;  // leapfrog kicks and drift
+  double total() const { return search + density + forces + integrate; }
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+
+  virtual std::string backend() const = 0;
+  virtual std::string precision() const = 0;
+  virtual int dim() const = 0;
+  virtual size_t n_fluid() const = 0;
+  virtual size_t n_boundary() const = 0;
+
+  // First part of a step, up to the force evaluation: neighbour search, density (6), EOS (14),
+  // the half kick (1/2) with the previous step's dt and acceleration, momentum (7) and external
+  // forces. Returns the largest stable dt (Courant factor applied). Throws SolverError if a
+  // particle left the domain or a value is not finite.
+  virtual double begin_step(double dt_prev) = 0;
+  // Second part: the half kick and the drift (2/2) with this step's dt.
+  virtual void end_step(double dt) = 0;
+
+  // Particles in double, absolute coordinates, fluid first then boundary, each set ordered by id.
+  virtual void snapshot(Snapshot& out) const = 0;
+
+  // Exact state (every stored array in its own type and the current particle order), so that a
+  // restored solver continues bit for bit.
+  virtual void save_state(std::ostream& out) const = 0;
+  virtual void load_state(std::istream& in) = 0;
+
+  virtual PhaseTimes times() const = 0;
+  virtual void reset_times() = 0;
+  // Bytes of particle storage per particle (fluid arrays, boundary arrays and cell tables spread
+  // over all particles).
+  virtual double bytes_per_particle() const = 0;
+};
+
+// Thrown when the simulation itself fails (instability, particle lost), not for bad input.
+struct SolverError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// backend: "cpu" or "cuda"; precision: "double", "single", "grid", "gridf".
+// Throws std::invalid_argument for an unknown name and BackendUnavailable for cuda without a
+// CUDA build or without a device.
+std::unique_ptr<Solver> make_solver(const SolverSetup& setup, const std::string& backend,
+                                    const std::string& precision);
+
+struct BackendUnavailable : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Names accepted by make_solver, for messages and --help.
+const char* precision_names();  // "double, single, grid, gridf"
+
+}  // namespace gridsph

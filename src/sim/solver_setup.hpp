@@ -1,0 +1,27 @@
+#pragma once
+// What a backend needs to start a run: the derived constants, the cell grid and the initial
+// particles in double, absolute coordinates (the case's origin applied). Built from a CaseConfig
+// by case/particle_builder; backends convert it once into their precision policy.
+#include <string>
+#include <vector>
+
+#include "core/params.hpp"
+
+namespace gridsph {
+
+struct SolverSetup {
+  int dim = 2;
+  PhysicsParams physics;
+  double grid_origin[3] = {0, 0, 0};  // lower corner of the domain, absolute [m]
+  double cell_size = 0;               // 2h (1 + kCellMargin) [m]
+  int ncell[3] = {1, 1, 1};           // cells per axis covering the domain
+  std::vector<double> fluid_pos;      // dim values per fluid particle [m]
+  std::vector<double> fluid_vel;      // dim values per fluid particle [m/s]; empty: at rest
+  std::vector<double> boundary_pos;   // dim values per boundary particle [m]
+  int threads = 0;                    // OpenMP threads; 0: the runtime default
+
+  size_t n_fluid() const { return fluid_pos.size() / size_t(dim); }
+  size_t n_boundary() const { return boundary_pos.size() / size_t(dim); }
+};
+
+}  // namespace gridsph
