@@ -1,0 +1,340 @@
+// Validation of a parsed case table, section by section, into a CaseConfig.
+#include "case/case_reader.hpp"
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "case/case_geometry.hpp"
+#include "case/case_overrides.hpp"
+#include "case/case_schema.hpp"
+#include "case/toml_context.hpp"
+
+namespace gridsph {
+
+namespace {
+
+std::string vec_text(const Vec3d& v, int dim) {
+  std::string s = "[";
+  for (int d = 0; d < dim; ++d) s += (d ? ", " : "") + fmt::format("{}", v[d]);
+  return s + "]";
+}
+
+// Typed access to one section (table) of the case, with errors located at the offending value,
+// or at the section header when a required key is missing.
+class View {
+ public:
+  View(const TomlContext& ctx, const toml::table* t, std::string prefix)
+      : ctx_(ctx), t_(t), prefix_(std::move(prefix)) {}
+
+  bool present() const { return t_ != nullptr; }
+  bool has(const char* k) const { return node(k) != nullptr; }
+  const toml::node* node(const char* k) const { return t_ ? t_->get(k) : nullptr; }
+  std::string key(const char* k) const { return prefix_ + "." + k; }
+
+  [[noreturn]] void fail(const char* k, const std::string& msg) const {
+    ctx_.fail(node(k), key(k), msg, t_);
+  }
+  void check(bool ok, const char* k, const std::string& msg) const {
+    if (!ok) fail(k, msg);
+  }
+  void require(const char* k) const {
+    if (!has(k)) fail(k, "is required");
+  }
+
+  double number(const char* k, double def) const {
+    const toml::node* n = node(k);
+    if (!n) return def;
+    return as_number(n, k);
+  }
+  double number_req(const char* k) const {
+    require(k);
+    return number(k, 0);
+  }
+  int integer(const char* k, int def) const {
+    const toml::node* n = node(k);
+    if (!n) return def;
+    if (!n->is_integer()) fail(k, "must be an integer");
+    int64_t v = n->as_integer()->get();
+    if (v < -1000000000 || v > 1000000000) fail(k, "is out of range");
+    return int(v);
+  }
+  bool boolean(const char* k, bool def) const {
+    const toml::node* n = node(k);
+    if (!n) return def;
+    if (!n->is_boolean()) fail(k, "must be true or false");
+    return n->as_boolean()->get();
+  }
+  std::string string(const char* k, const std::string& def) const {
+    const toml::node* n = node(k);
+    if (!n) return def;
+    if (!n->is_string()) fail(k, "must be a string");
+    return n->as_string()->get();
+  }
+  // An array of exactly `dim` numbers; unused components stay 0.
+  Vec3d vec(const char* k, int dim, const Vec3d& def) const {
+    const toml::node* n = node(k);
+    if (!n) return def;
+    const toml::array* a = n->as_array();
+    if (!a) fail(k, fmt::format("must be an array of {} numbers", dim));
+    if (int(a->size()) != dim)
+      fail(k, fmt::format("must have {} numbers (the case's dimension), not {}", dim, a->size()));
+    Vec3d v{0, 0, 0};
+    for (int d = 0; d < dim; ++d) {
+      const toml::node& e = (*a)[size_t(d)];
+      if (!e.is_integer() && !e.is_floating_point()) fail(k, "must contain numbers only");
+      v[d] = as_number(&e, k);
+    }
+    return v;
+  }
+  Vec3d vec_req(const char* k, int dim) const {
+    require(k);
+    return vec(k, dim, {0, 0, 0});
+  }
+
+  void positive(const char* k, double v) const { check(v > 0, k, "must be > 0"); }
+  void non_negative(const char* k, double v) const { check(v >= 0, k, "must be >= 0"); }
+
+ private:
+  double as_number(const toml::node* n, const char* k) const {
+    double v;
+    if (n->is_integer())
+      v = double(n->as_integer()->get());
+    else if (n->is_floating_point())
+      v = n->as_floating_point()->get();
+    else
+      fail(k, "must be a number");
+    if (!std::isfinite(v)) fail(k, "must be a finite number");
+    return v;
+  }
+
+  const TomlContext& ctx_;
+  const toml::table* t_;
+  std::string prefix_;
+};
+
+const toml::table* section(const toml::table& root, const char* name) { return root[name].as_table(); }
+
+// The tables of an array-of-tables section ([[fluid]]), each with its "fluid[i]" prefix.
+std::vector<View> sections(const TomlContext& ctx, const toml::table& root, const char* name,
+                           const std::string& parent = "") {
+  std::vector<View> v;
+  if (const toml::array* a = root[name].as_array())
+    for (size_t i = 0; i < a->size(); ++i)
+      v.emplace_back(ctx, (*a)[i].as_table(), fmt::format("{}{}[{}]", parent, name, i));
+  return v;
+}
+
+Box read_box(const View& s, int dim) {
+  Box b;
+  b.min = s.vec_req("min", dim);
+  b.max = s.vec_req("max", dim);
+  for (int d = 0; d < dim; ++d) s.check(b.max[d] > b.min[d], "max", "must be > min on every axis");
+  return b;
+}
+
+bool box_inside(const Box& b, const Box& outer, int dim) {
+  for (int d = 0; d < dim; ++d)
+    if (b.min[d] < outer.min[d] || b.max[d] > outer.max[d]) return false;
+  return true;
+}
+
+void read_physics(const View& s, CaseConfig& c) {
+  PhysicsSpec& p = c.physics;
+  p.rho0 = s.number("rho0", p.rho0);
+  s.positive("rho0", p.rho0);
+  Vec3d g{0, 0, 0};
+  g[size_t(c.dim - 1)] = -9.81;  // down the last axis (y in 2D, z in 3D)
+  p.gravity = s.vec("gravity", c.dim, g);
+  p.c0_factor = s.number("c0_factor", p.c0_factor);
+  s.positive("c0_factor", p.c0_factor);
+  p.c0 = s.number("c0", p.c0);
+  s.non_negative("c0", p.c0);
+  p.h_max = s.number("h_max", p.h_max);
+  s.non_negative("h_max", p.h_max);
+  p.gamma = s.number("gamma", p.gamma);
+  s.check(p.gamma >= 1, "gamma", "must be >= 1");
+  p.alpha = s.number("alpha", p.alpha);
+  s.non_negative("alpha", p.alpha);
+  p.beta = s.number("beta", p.beta);
+  s.non_negative("beta", p.beta);
+  p.phi_factor = s.number("phi_factor", p.phi_factor);
+  s.positive("phi_factor", p.phi_factor);
+  p.clamp_negative_pressure = s.boolean("clamp_negative_pressure", p.clamp_negative_pressure);
+  p.wall_D = s.number("wall_D", p.wall_D);
+  s.non_negative("wall_D", p.wall_D);
+  p.wall_r0_factor = s.number("wall_r0_factor", p.wall_r0_factor);
+  s.positive("wall_r0_factor", p.wall_r0_factor);
+}
+
+void read_time(const View& s, TimeSpec& t) {
+  t.t_end = s.number("t_end", t.t_end);
+  s.positive("t_end", t.t_end);
+  t.courant = s.number("courant", t.courant);
+  s.check(t.courant > 0 && t.courant <= 1, "courant", "must be in (0, 1]");
+  t.dt = s.number("dt", t.dt);
+  s.non_negative("dt", t.dt);
+  t.output_interval = s.number("output_interval", t.output_interval);
+  s.positive("output_interval", t.output_interval);
+  t.frame_every = s.integer("frame_every", t.frame_every);
+  s.check(t.frame_every >= 0, "frame_every", "must be >= 0");
+  t.checkpoint_interval = s.number("checkpoint_interval", t.checkpoint_interval);
+  s.non_negative("checkpoint_interval", t.checkpoint_interval);
+}
+
+void read_run(const View& s, RunSpec& r) {
+  r.precision = s.string("precision", r.precision);
+  s.check(r.precision == "double" || r.precision == "single" || r.precision == "grid" || r.precision == "gridf",
+          "precision", "must be \"double\", \"single\", \"grid\" or \"gridf\"");
+  r.backend = s.string("backend", r.backend);
+  s.check(r.backend == "cpu" || r.backend == "cuda", "backend", "must be \"cpu\" or \"cuda\"");
+  r.threads = s.integer("threads", r.threads);
+  s.check(r.threads >= 0, "threads", "must be >= 0");
+}
+
+void read_gauges(const TomlContext& ctx, const toml::table& root, CaseConfig& c) {
+  View s(ctx, section(root, "gauges"), "gauges");
+  GaugeSpec& g = c.gauges;
+  g.a = s.number("a", g.a);
+  s.non_negative("a", g.a);
+  g.front_min_neighbours = s.number("front_min_neighbours", g.front_min_neighbours);
+  s.non_negative("front_min_neighbours", g.front_min_neighbours);
+  g.column_band = s.number("column_band", g.column_band);
+  s.non_negative("column_band", g.column_band);
+  g.column_wall_x = s.number("column_wall_x", g.column_wall_x);
+  const toml::table* gt = section(root, "gauges");
+  if (!gt) return;
+  std::set<std::string> names;
+  for (View& p : sections(ctx, *gt, "probe", "gauges.")) {
+    ProbeSpec probe;
+    probe.name = p.string("name", "");
+    p.require("name");
+    bool ident = !probe.name.empty();
+    for (char ch : probe.name)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_')) ident = false;
+    p.check(ident, "name", "must be a non-empty identifier (letters, digits, _)");
+    p.check(names.insert(probe.name).second, "name", "is used by another probe");
+    probe.position = p.vec_req("position", c.dim);
+    g.probes.push_back(probe);
+  }
+}
+
+// Geometry that is valid piece by piece but not as a whole, and the memory the case would need.
+void check_geometry(const TomlContext& ctx, const toml::table& root, const CaseConfig& c) {
+  std::vector<View> fluids = sections(ctx, root, "fluid");
+  if (c.fluid.empty())
+    throw InputError(ctx.file, 0, "fluid", "", "the case has no [[fluid]] box, so no fluid particle");
+  double n_fluid = 0;
+  for (size_t i = 0; i < c.fluid.size(); ++i) {
+    const Box& b = c.fluid[i];
+    double n = 1;
+    for (int d = 0; d < c.dim; ++d) n *= lattice_count(b.min[d], b.max[d], c.dx);
+    n_fluid += n;
+    if (!box_inside(b, c.domain, c.dim))
+      fluids[i].fail("max", "fluid box lies outside the domain " + vec_text(c.domain.min, c.dim) + " .. " +
+                                vec_text(c.domain.max, c.dim));
+  }
+  if (n_fluid == 0)
+    fluids[0].fail("max", fmt::format("the fluid boxes contain no lattice point at dx = {} "
+                                      "(no fluid particle; a box must be at least dx/2 wide)", c.dx));
+  if (c.tank) {
+    View t(ctx, section(root, "tank"), "tank");
+    double L = tank_layers(c) * c.dx;
+    Box outer = c.tank->inner;
+    for (int d = 0; d < c.dim; ++d) outer.min[d] -= L, outer.max[d] += L;
+    if (c.tank->open_top) outer.max[size_t(c.dim - 1)] = c.tank->inner.max[size_t(c.dim - 1)];
+    if (!box_inside(outer, c.domain, c.dim))
+      t.fail("max", fmt::format("the tank with its {} wall layers ({} .. {}) does not fit in the domain {} .. {}",
+                                tank_layers(c), vec_text(outer.min, c.dim), vec_text(outer.max, c.dim),
+                                vec_text(c.domain.min, c.dim), vec_text(c.domain.max, c.dim)));
+  }
+  std::vector<View> walls = sections(ctx, root, "wall");
+  for (size_t i = 0; i < c.walls.size(); ++i)
+    if (!box_inside(c.walls[i], c.domain, c.dim))
+      walls[i].fail("max", "wall box lies outside the domain " + vec_text(c.domain.min, c.dim) + " .. " +
+                               vec_text(c.domain.max, c.dim));
+  double n = estimate_particle_count(c);
+  double need = n * kBytesPerParticle, avail = available_memory_bytes();
+  if (need > avail) {
+    View r(ctx, section(root, "resolution"), "resolution");
+    r.fail("dx", fmt::format("the case needs about {:.3g} particles, {:.3g} GB at ~{} bytes each, but only "
+                             "{:.3g} GB of memory is available; use a larger dx",
+                             n, need * 1e-9, kBytesPerParticle, avail * 1e-9));
+  }
+}
+
+CaseConfig validate(const toml::table& root, const TomlContext& ctx) {
+  CaseConfig c;
+  c.source = ctx.file;
+
+  View cs(ctx, section(root, "case"), "case");
+  if (!cs.present()) throw InputError(ctx.file, 0, "case.dimension", "", "is required (section [case])");
+  c.name = cs.string("name", c.name);
+  cs.require("dimension");
+  c.dim = cs.integer("dimension", c.dim);
+  cs.check(c.dim >= 1 && c.dim <= 3, "dimension", "must be 1, 2 or 3");
+  c.origin = cs.vec("origin", c.dim, {0, 0, 0});
+
+  View dom(ctx, section(root, "domain"), "domain");
+  if (!dom.present()) throw InputError(ctx.file, 0, "domain", "", "section [domain] with min and max is required");
+  c.domain = read_box(dom, c.dim);
+
+  View res(ctx, section(root, "resolution"), "resolution");
+  if (!res.present()) throw InputError(ctx.file, 0, "resolution.dx", "", "is required (section [resolution])");
+  c.dx = res.number_req("dx");
+  res.positive("dx", c.dx);
+  c.h_factor = res.number("h_factor", c.h_factor);
+  res.check(c.h_factor >= 1.0 && c.h_factor <= 2.5, "h_factor", "must be in [1.0, 2.5]");
+
+  for (const View& f : sections(ctx, root, "fluid")) c.fluid.push_back(read_box(f, c.dim));
+
+  View tank(ctx, section(root, "tank"), "tank");
+  if (tank.present()) {
+    TankSpec t;
+    t.inner = read_box(tank, c.dim);
+    t.layers = tank.integer("layers", t.layers);
+    tank.check(t.layers >= 0, "layers", "must be >= 0 (0: ceil(2h/dx))");
+    t.open_top = tank.boolean("open_top", t.open_top);
+    c.tank = t;
+  }
+  for (const View& w : sections(ctx, root, "wall")) c.walls.push_back(read_box(w, c.dim));
+
+  read_physics(View(ctx, section(root, "physics"), "physics"), c);
+  read_time(View(ctx, section(root, "time"), "time"), c.time);
+  read_run(View(ctx, section(root, "run"), "run"), c.run);
+  read_gauges(ctx, root, c);
+  check_geometry(ctx, root, c);
+  return c;
+}
+
+}  // namespace
+
+CaseConfig read_case_string(const std::string& text, const std::string& source_name,
+                            const std::vector<std::string>& sets) {
+  TomlContext ctx{source_name};
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source_name, int(e.source().begin.line), "", "", std::string(e.description()));
+  }
+  check_unknown_keys(root, ctx);  // typos in the file, with their line
+  apply_overrides(root, sets, ctx);
+  return validate(root, ctx);
+}
+
+CaseConfig read_case_file(const std::string& path, const std::vector<std::string>& sets) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "", std::string("cannot open the case file: ") + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return read_case_string(ss.str(), path, sets);
+}
+
+}  // namespace gridsph

@@ -1,0 +1,202 @@
+#include "case/particle_builder.hpp"
+
+#include <cmath>
+#include <unordered_map>
+
+#include <fmt/format.h>
+
+#include "case/input_error.hpp"
+#include "core/grid_frame.hpp"
+#include "core/kernel.hpp"
+
+namespace gridsph {
+
+namespace {
+
+using Points = std::vector<Vec3d>;
+
+bool inside(const Vec3d& p, const Box& b, int dim) {  // half-open [min, max), like the fill rule
+  for (int d = 0; d < dim; ++d)
+    if (p[d] < b.min[d] || p[d] >= b.max[d]) return false;
+  return true;
+}
+
+// Calls f(p) for every point lo + (i + 0.5) dx, i[d] = first[d] .. first[d] + n[d] - 1.
+template <class F>
+void for_lattice(int dim, const Vec3d& lo, double dx, const int64_t first[3], const int64_t n[3], F&& f) {
+  int64_t m[3] = {1, 1, 1};
+  for (int d = 0; d < dim; ++d) m[d] = n[d];
+  for (int64_t k = 0; k < m[2]; ++k)
+    for (int64_t j = 0; j < m[1]; ++j)
+      for (int64_t i = 0; i < m[0]; ++i) {
+        const int64_t idx[3] = {i, j, k};
+        Vec3d p{0, 0, 0};
+        for (int d = 0; d < dim; ++d) p[d] = lo[d] + (double(first[d] + idx[d]) + 0.5) * dx;
+        f(p);
+      }
+}
+
+// Lattice points of box b (anchored at b.min) that are not inside any of the boxes `skip`.
+void fill_box(const Box& b, int dim, double dx, const std::vector<Box>& skip, Points& out) {
+  int64_t first[3] = {0, 0, 0}, n[3] = {1, 1, 1};
+  for (int d = 0; d < dim; ++d) n[d] = int64_t(lattice_count(b.min[d], b.max[d], dx));
+  for_lattice(dim, b.min, dx, first, n, [&](const Vec3d& p) {
+    for (const Box& s : skip)
+      if (inside(p, s, dim)) return;
+    out.push_back(p);
+  });
+}
+
+// Tank walls: the inner box's lattice continued L layers outwards, minus the inner box (and
+// minus everything at or above the inner top when the tank is open).
+void fill_tank(const TankSpec& t, int L, int dim, double dx, Points& out) {
+  int64_t first[3] = {0, 0, 0}, n[3] = {1, 1, 1};
+  for (int d = 0; d < dim; ++d) {
+    first[d] = -L;
+    n[d] = int64_t(lattice_count(t.inner.min[d], -L, t.inner.max[d] + L * dx, dx));
+  }
+  const int top = dim - 1;
+  for_lattice(dim, t.inner.min, dx, first, n, [&](const Vec3d& p) {
+    if (inside(p, t.inner, dim)) return;
+    if (t.open_top && p[top] >= t.inner.max[top]) return;
+    out.push_back(p);
+  });
+}
+
+// Drops fluid points closer than r to any boundary point (a hash grid of cell r keeps it linear).
+Points remove_near(const Points& fluid, const Points& boundary, int dim, double r) {
+  auto cell = [&](const Vec3d& p, int d) { return int64_t(std::floor(p[d] / r)); };
+  auto key = [](int64_t a, int64_t b, int64_t c) {
+    return uint64_t(a) * 0x9E3779B97F4A7C15ull ^ uint64_t(b) * 0xC2B2AE3D27D4EB4Full ^ uint64_t(c) * 0x165667B19E3779F9ull;
+  };
+  std::unordered_multimap<uint64_t, size_t> grid;
+  grid.reserve(boundary.size());
+  for (size_t i = 0; i < boundary.size(); ++i) {
+    const Vec3d& p = boundary[i];
+    grid.emplace(key(cell(p, 0), dim > 1 ? cell(p, 1) : 0, dim > 2 ? cell(p, 2) : 0), i);
+  }
+  Points kept;
+  kept.reserve(fluid.size());
+  const int ry = dim > 1 ? 1 : 0, rz = dim > 2 ? 1 : 0;
+  for (const Vec3d& p : fluid) {
+    int64_t c[3] = {cell(p, 0), dim > 1 ? cell(p, 1) : 0, dim > 2 ? cell(p, 2) : 0};
+    bool near = false;
+    for (int dz = -rz; dz <= rz && !near; ++dz)
+      for (int dy = -ry; dy <= ry && !near; ++dy)
+        for (int dxi = -1; dxi <= 1 && !near; ++dxi) {
+          auto range = grid.equal_range(key(c[0] + dxi, c[1] + dy, c[2] + dz));
+          for (auto it = range.first; it != range.second && !near; ++it) {
+            const Vec3d& q = boundary[it->second];
+            double r2 = 0;
+            for (int d = 0; d < dim; ++d) r2 += (p[d] - q[d]) * (p[d] - q[d]);
+            near = r2 < r * r;
+          }
+        }
+    if (!near) kept.push_back(p);
+  }
+  return kept;
+}
+
+std::vector<double> flatten(const Points& pts, int dim, const Vec3d& origin) {
+  std::vector<double> v;
+  v.reserve(pts.size() * size_t(dim));
+  for (const Vec3d& p : pts)
+    for (int d = 0; d < dim; ++d) v.push_back(p[d] + origin[d]);
+  return v;
+}
+
+template <int D>
+double lattice_sum_d(double dx, double h) {
+  auto W = CubicSpline<D, double>::make(h);
+  const int64_t K = int64_t(std::ceil(2 * h / dx)) + 1;
+  int64_t lim[3] = {0, 0, 0};
+  for (int d = 0; d < D; ++d) lim[d] = K;
+  double s = 0;
+  for (int64_t k = -lim[2]; k <= lim[2]; ++k)
+    for (int64_t j = -lim[1]; j <= lim[1]; ++j)
+      for (int64_t i = -lim[0]; i <= lim[0]; ++i) s += W.w(double(i * i + j * j + k * k) * dx * dx);
+  return s;
+}
+
+}  // namespace
+
+double lattice_kernel_sum(int dim, double dx, double h) {
+  return dim == 1 ? lattice_sum_d<1>(dx, h) : dim == 2 ? lattice_sum_d<2>(dx, h) : lattice_sum_d<3>(dx, h);
+}
+
+SolverSetup build_setup(const CaseConfig& c) {
+  const int D = c.dim;
+  const double dx = c.dx, h = c.h_factor * dx;
+  SolverSetup s;
+  s.dim = D;
+  s.threads = c.run.threads;
+
+  // Particles, in the case frame first.
+  Points fluid, boundary;
+  for (size_t i = 0; i < c.fluid.size(); ++i)
+    fill_box(c.fluid[i], D, dx, std::vector<Box>(c.fluid.begin(), c.fluid.begin() + long(i)), fluid);
+  if (c.tank) fill_tank(*c.tank, tank_layers(c), D, dx, boundary);
+  for (size_t i = 0; i < c.walls.size(); ++i)
+    fill_box(c.walls[i], D, dx, std::vector<Box>(c.walls.begin(), c.walls.begin() + long(i)), boundary);
+  fluid = remove_near(fluid, boundary, D, 0.5 * dx);
+  if (fluid.empty())
+    throw InputError(c.source, 0, "fluid", "", "no fluid particle is left (every one lies within dx/2 of a wall)");
+  s.fluid_pos = flatten(fluid, D, c.origin);
+  s.boundary_pos = flatten(boundary, D, c.origin);
+
+  // Cell grid over the domain, in absolute coordinates.
+  s.cell_size = 2 * h * (1 + kCellMargin);
+  for (int d = 0; d < D; ++d) {
+    s.grid_origin[d] = c.domain.min[d] + c.origin[d];
+    s.ncell[d] = std::max(1, int(std::ceil((c.domain.max[d] - c.domain.min[d]) / s.cell_size)));
+  }
+
+  // Constants.
+  const PhysicsSpec& ph = c.physics;
+  PhysicsParams& p = s.physics;
+  p.dx = dx;
+  p.h = h;
+  p.rho0 = ph.rho0;
+  p.mass = ph.rho0 / lattice_kernel_sum(D, dx, h);
+  double hmax = ph.h_max;
+  if (hmax <= 0) {  // height of the fluid blocks along the vertical (last) axis
+    double lo = c.fluid[0].min[size_t(D - 1)], hi = c.fluid[0].max[size_t(D - 1)];
+    for (const Box& b : c.fluid) lo = std::min(lo, b.min[size_t(D - 1)]), hi = std::max(hi, b.max[size_t(D - 1)]);
+    hmax = hi - lo;
+  }
+  double g = 0;
+  for (int d = 0; d < 3; ++d) p.gravity[d] = d < D ? ph.gravity[d] : 0, g += p.gravity[d] * p.gravity[d];
+  g = std::sqrt(g);
+  p.c0 = ph.c0 > 0 ? ph.c0 : ph.c0_factor * std::sqrt(g * hmax);
+  if (!(p.c0 > 0))
+    throw InputError(c.source, 0, "physics.c0", fmt::format("{}", ph.c0),
+                     "without gravity the sound speed cannot follow from c0_factor * sqrt(g H); set physics.c0 > 0");
+  p.gamma = ph.gamma;
+  p.B = p.c0 * p.c0 * ph.rho0 / ph.gamma;
+  p.alpha = ph.alpha;
+  p.beta = ph.beta;
+  p.phi = ph.phi_factor * h;
+  // Monaghan (1994): D of the order of the largest velocity squared, 5 g H. Without gravity
+  // there is no such scale; 0.1 c0^2 is the same order (with c0 = 10 sqrt(gH), 5gH = 0.05 c0^2).
+  p.wall_D = ph.wall_D > 0 ? ph.wall_D : 5 * g * hmax;
+  if (!(p.wall_D > 0)) p.wall_D = 0.1 * p.c0 * p.c0;
+  p.wall_r0 = ph.wall_r0_factor * dx;
+  p.clamp_negative_pressure = ph.clamp_negative_pressure;
+  p.courant = c.time.courant;
+  return s;
+}
+
+CaseSummary summarize(const CaseConfig& c, const SolverSetup& s, double bytes_per_particle) {
+  CaseSummary r;
+  r.n_fluid = s.n_fluid();
+  r.n_boundary = s.n_boundary();
+  r.h = s.physics.h;
+  r.c0 = s.physics.c0;
+  r.B = s.physics.B;
+  r.mass = s.physics.mass;
+  r.dt_estimate = c.time.dt > 0 ? c.time.dt : c.time.courant * r.h / r.c0;
+  r.memory_bytes = double(r.n_fluid + r.n_boundary) * bytes_per_particle;
+  return r;
+}
+
+}  // namespace gridsph

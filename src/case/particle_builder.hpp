@@ -1,0 +1,32 @@
+#pragma once
+// CaseConfig -> SolverSetup: the initial particles on the dx lattice (absolute coordinates) and
+// the derived constants (h, mass, c0, B, wall force, cell grid).
+#include <cstddef>
+
+#include "case/case_geometry.hpp"
+#include "sim/case_config.hpp"
+#include "sim/solver_setup.hpp"
+
+namespace gridsph {
+
+// Throws InputError when the case cannot run (no fluid particle left, no sound speed).
+SolverSetup build_setup(const CaseConfig& c);
+
+// Sum over the infinite dx-lattice in `dim` dimensions of W(|k dx|) (cubic spline, support 2h).
+// A full lattice of particles of mass m has density m * S, so m = rho0 / S gives rho0 exactly.
+double lattice_kernel_sum(int dim, double dx, double h);
+
+// What `gridsph check` prints about a case.
+struct CaseSummary {
+  size_t n_fluid = 0, n_boundary = 0;
+  double h = 0, c0 = 0, B = 0, mass = 0;
+  // courant * h / c0: the viscous/acoustic time-step limit of the paper, h / (c0 + max mu), with
+  // the fluid at rest (mu = 0). The force limit only matters once the fluid accelerates, so
+  // the first steps of a run take about this dt.
+  double dt_estimate = 0;
+  double memory_bytes = 0;  // (n_fluid + n_boundary) * bytes_per_particle
+};
+
+CaseSummary summarize(const CaseConfig& c, const SolverSetup& s, double bytes_per_particle = kBytesPerParticle);
+
+}  // namespace gridsph
