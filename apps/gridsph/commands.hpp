@@ -1,0 +1,23 @@
+#pragma once
+// Each subcommand registers itself on the CLI11 app; main() only wires them and maps errors to
+// exit codes (2 bad input, 3 simulation failure, 130 interrupted).
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/case_config.hpp"
+
+namespace gridsph::app {
+
+void add_run_command(CLI::App& app);
+void add_check_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+
+// Loads a case (the built-in 2D dam break when path is empty) with --set overrides applied.
+CaseConfig load_case(const std::string& path, const std::vector<std::string>& sets);
+
+// Exit code a command asks main() to return.
+extern int g_exit_code;
+
+}  // namespace gridsph::app

@@ -1,0 +1,42 @@
+// gridsph: weakly compressible SPH in double, single and computational-grid precision.
+#include <fmt/format.h>
+
+#include <exception>
+
+#include "case/input_error.hpp"
+#include "commands.hpp"
+#include "sim/solver.hpp"
+
+namespace gridsph::app {
+int g_exit_code = 0;
+}
+
+int main(int argc, char** argv) {
+  using namespace gridsph;
+  CLI::App app{"gridsph - SPH fluid simulation with a computational grid for precision per unit of speed"};
+  app.set_version_flag("--version", std::string("gridsph ") + GRIDSPH_VERSION);
+  app.require_subcommand(1);
+  app::add_run_command(app);
+  app::add_check_command(app);
+  app::add_compare_command(app);
+  app::add_bench_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : kInputErrorExitCode;
+  } catch (const InputError& e) {
+    fmt::print(stderr, "gridsph: error: {}\n", e.what());
+    return kInputErrorExitCode;
+  } catch (const BackendUnavailable& e) {
+    fmt::print(stderr, "gridsph: error: {}\n", e.what());
+    return kInputErrorExitCode;
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "gridsph: error: {}\n", e.what());
+    return kInputErrorExitCode;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "gridsph: error: {}\n", e.what());
+    return 1;
+  }
+  return app::g_exit_code;
+}

@@ -1,0 +1,211 @@
+#include "cpu/cpu_solver.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <istream>
+#include <ostream>
+
+#include "core/constants.hpp"
+#include "core/integrate.hpp"
+#include "core/interaction.hpp"
+#include "cpu/cell_sort.hpp"
+#include "sim/host_particles.hpp"
+
+namespace gridsph {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+template <class P, int D>
+class CpuSolver final : public Solver {
+  using Real = typename P::Real;
+  using Vel = typename P::Vel;
+  using Coord = typename P::Coord;
+
+ public:
+  explicit CpuSolver(const SolverSetup& s)
+      : g_(make_frame<D>(s)), k_(Constants<Real, D>::make(s.physics)), rho0_(s.physics.rho0) {
+    threads_ = s.threads > 0 ? s.threads : omp_get_max_threads();
+    hp_.init(s, g_);
+    ncells_ = int(g_.cell_count());
+    // Boundary particles never move: bin and sort them once.
+    bin(hp_.boundary_view().x, hp_.boundary_view().cell, int(hp_.nb()), hp_.blin, "boundary");
+    sorter_.sort(hp_.blin.data(), int(hp_.nb()), ncells_, threads_, bstart_, perm_);
+    for (int d = 0; d < D; ++d) {
+      apply_permutation(hp_.bx[d], scratch_c_, perm_, threads_);
+      if (P::cell_relative) apply_permutation(hp_.bcell[d], scratch_i_, perm_, threads_);
+    }
+    apply_permutation(hp_.blin, scratch_i_, perm_, threads_);
+    apply_permutation(hp_.bid, scratch_u_, perm_, threads_);
+  }
+
+  std::string backend() const override { return "cpu"; }
+  std::string precision() const override { return P::name; }
+  int dim() const override { return D; }
+  size_t n_fluid() const override { return hp_.nf(); }
+  size_t n_boundary() const override { return hp_.nb(); }
+
+  double begin_step(double dt_prev) override {
+    auto t0 = Clock::now();
+    sort_fluid();
+    times_.search += seconds_since(t0);
+
+    t0 = Clock::now();
+    const auto f = hp_.fluid_view();
+    const auto b = hp_.boundary_view();
+    const CellTable fc{fstart_.data()}, bc{bstart_.data()};
+    const int n = f.n;
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int i = 0; i < n; ++i) {
+      const Real rho = density_of<P, D>(i, f, fc, b, bc, g_, k_);
+      f.rho[i] = rho;
+      f.p[i] = k_.eos.pressure(rho);
+    }
+    times_.density += seconds_since(t0);
+
+    t0 = Clock::now();
+    if (dt_prev > 0) {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+      for (int i = 0; i < n; ++i) kick<P, D>(i, f, 0.5 * dt_prev);
+    }
+    times_.integrate += seconds_since(t0);
+
+    t0 = Clock::now();
+    double dt_min = 1e300;
+    int bad = 0;
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(min : dt_min) reduction(+ : bad)
+    for (int i = 0; i < n; ++i) {
+      const auto r = force_of<P, D>(i, f, fc, b, bc, g_, k_);
+      bool ok = std::isfinite(double(r.dt)) && std::isfinite(double(f.rho[i]));
+      for (int d = 0; d < D; ++d) {
+        f.a[d][i] = r.a[d];
+        ok = ok && std::isfinite(double(r.a[d]));
+      }
+      f.dtc[i] = r.dt;
+      dt_min = std::min(dt_min, double(r.dt));
+      bad += ok ? 0 : 1;
+    }
+    times_.forces += seconds_since(t0);
+    if (bad) report_non_finite();
+    return double(k_.courant) * dt_min;
+  }
+
+  void end_step(double dt) override {
+    const auto t0 = Clock::now();
+    const auto f = hp_.fluid_view();
+    const int n = f.n;
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int i = 0; i < n; ++i) kick_drift<P, D>(i, f, dt, g_);
+    times_.integrate += seconds_since(t0);
+  }
+
+  void snapshot(Snapshot& out) const override {
+    const_cast<HostParticles<P, D>&>(hp_).fill_snapshot(out, g_, rho0_);
+  }
+
+  void save_state(std::ostream& o) const override { hp_.save(o); }
+  void load_state(std::istream& in) override { hp_.load(in); }
+
+  PhaseTimes times() const override { return times_; }
+  void reset_times() override { times_ = PhaseTimes{}; }
+  double bytes_per_particle() const override {
+    // Storage plus the reorder scratch (one array of the widest fluid field at a time).
+    const double scratch = double(sizeof(double) + sizeof(int32_t)) * double(hp_.nf()) /
+                           double(hp_.nf() + hp_.nb());
+    return hp_.bytes_per_particle(size_t(ncells_)) + scratch;
+  }
+
+ private:
+  // Linear cell of every particle; a particle outside the domain stops the run.
+  template <class XS, class CS>
+  void bin(const XS& x, const CS& cell, int n, std::vector<int32_t>& lin, const char* what) {
+    lin.resize(n);
+    int outside = -1;
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : outside)
+    for (int i = 0; i < n; ++i) {
+      const auto c = P::cell_of(P::template load<D>(x, cell, i), g_);
+      if (g_.inside(c)) {
+        lin[i] = g_.linear(c);
+      } else {
+        lin[i] = 0;
+        outside = std::max(outside, i);
+      }
+    }
+    if (outside >= 0) {
+      const auto xd = P::to_double(P::template load<D>(x, cell, outside), g_);
+      std::string where;
+      for (int d = 0; d < D; ++d) where += fmt::format("{}{:.6g}", d ? ", " : "", xd[d]);
+      const uint32_t pid = std::string(what) == "fluid" ? hp_.id[outside] : hp_.bid[outside];
+      throw SolverError(fmt::format("{} particle {} left the domain at ({})", what, pid, where));
+    }
+  }
+
+  void sort_fluid() {
+    auto f = hp_.fluid_view();
+    bin(f.x, f.cell, f.n, hp_.lin, "fluid");
+    sorter_.sort(hp_.lin.data(), f.n, ncells_, threads_, fstart_, perm_);
+    for (int d = 0; d < D; ++d) {
+      apply_permutation(hp_.x[d], scratch_c_, perm_, threads_);
+      if (P::cell_relative) apply_permutation(hp_.cell[d], scratch_i_, perm_, threads_);
+      apply_permutation(hp_.v[d], scratch_v_, perm_, threads_);
+      apply_permutation(hp_.a[d], scratch_r_, perm_, threads_);
+    }
+    apply_permutation(hp_.lin, scratch_i_, perm_, threads_);
+    apply_permutation(hp_.id, scratch_u_, perm_, threads_);
+    // rho, p, dtc are recomputed from positions every step: no need to carry them along.
+  }
+
+  void report_non_finite() const {
+    for (size_t i = 0; i < hp_.nf(); ++i) {
+      bool ok = std::isfinite(double(hp_.rho[i])) && std::isfinite(double(hp_.dtc[i]));
+      for (int d = 0; d < D; ++d) ok = ok && std::isfinite(double(hp_.a[d][i]));
+      if (!ok)
+        throw SolverError(fmt::format("fluid particle {} has a non-finite density or acceleration "
+                                      "(density {})", hp_.id[i], double(hp_.rho[i])));
+    }
+    throw SolverError("non-finite value in the force evaluation");
+  }
+
+  GridFrame<D> g_;
+  Constants<Real, D> k_;
+  double rho0_;
+  int threads_ = 1;
+  int ncells_ = 1;
+  HostParticles<P, D> hp_;
+  CellSorter sorter_;
+  std::vector<int32_t> fstart_, bstart_, perm_;
+  std::vector<Coord> scratch_c_;
+  std::vector<int32_t> scratch_i_;
+  std::vector<Vel> scratch_v_;
+  std::vector<Real> scratch_r_;
+  std::vector<uint32_t> scratch_u_;
+  PhaseTimes times_;
+};
+
+template <class P>
+std::unique_ptr<Solver> make_for_dim(const SolverSetup& s) {
+  switch (s.dim) {
+    case 1: return std::make_unique<CpuSolver<P, 1>>(s);
+    case 2: return std::make_unique<CpuSolver<P, 2>>(s);
+    case 3: return std::make_unique<CpuSolver<P, 3>>(s);
+  }
+  throw std::invalid_argument(fmt::format("dimension {} is not 1, 2 or 3", s.dim));
+}
+
+}  // namespace
+
+std::unique_ptr<Solver> make_cpu_solver(const SolverSetup& s, const std::string& precision) {
+#define GRIDSPH_CPU_CASE(P) \
+  if (precision == P::name) return make_for_dim<P>(s);
+  GRIDSPH_FOR_EACH_POLICY(GRIDSPH_CPU_CASE)
+#undef GRIDSPH_CPU_CASE
+  throw std::invalid_argument(fmt::format("unknown precision '{}' (expected {})", precision, precision_names()));
+}
+
+}  // namespace gridsph

@@ -1,0 +1,41 @@
+#pragma once
+// One simulation run from a validated case to its output folder: the time loop of Fig. 1, exact
+// output times, frames, gauges, progress, interruption, checkpoints and run.json.
+#include <string>
+
+#include "sim/case_config.hpp"
+
+namespace gridsph {
+
+struct RunOptions {
+  std::string out_dir = "out";
+  bool overwrite = false;
+  bool quiet = false;
+  bool resume = false;         // continue from out_dir/checkpoint.bin
+  long long max_steps = -1;    // stop after this many steps as if interrupted (tests, batch limits)
+  bool progress_tty = true;    // a live line when stderr is a terminal
+};
+
+// Exit codes: 0 completed, 2 bad input (thrown as InputError before anything runs),
+// 3 simulation failure (instability, particle lost), 130 interrupted.
+constexpr int kExitCompleted = 0;
+constexpr int kExitFailed = 3;
+constexpr int kExitInterrupted = 130;
+
+struct RunResult {
+  int exit_code = 0;
+  std::string status;          // completed | interrupted | failed
+  std::string message;
+  long long steps = 0;
+  double t = 0;
+  double wall_loop_s = 0;      // the simulation loop (the paper's "elapsed time")
+  double wall_total_s = 0;
+  double particle_steps_per_s = 0;
+};
+
+RunResult run_case(const CaseConfig& cfg, const RunOptions& opt);
+
+// Installs SIGINT/SIGTERM handlers that ask the running loop to stop after the current step.
+void install_interrupt_handlers();
+
+}  // namespace gridsph

@@ -1,0 +1,86 @@
+#pragma once
+// Small cases and short fixed-step runs shared by the solver tests.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "case/case_reader.hpp"
+#include "case/particle_builder.hpp"
+#include "sim/snapshot.hpp"
+#include "sim/solver.hpp"
+
+namespace gridsph::testing {
+
+// A small 2D dam break (column a x 2a in a tank 4a x 2.5a), a = 0.05715 m, dx = a / n.
+inline std::string small_dam_break_toml(int n = 12, double origin = 0.0, double dt = 0.0) {
+  const double a = 0.05715;
+  std::string s = R"(
+[case]
+name = "small_dam_break"
+dimension = 2
+origin = [ORIGIN, ORIGIN]
+[domain]
+min = [-0.02, -0.02]
+max = [0.25, 0.2]
+[resolution]
+dx = DX
+h_factor = 1.3
+[[fluid]]
+min = [0.0, 0.0]
+max = [A, A2]
+[tank]
+min = [0.0, 0.0]
+max = [A4, A25]
+[time]
+t_end = 1.0
+output_interval = 0.01
+)";
+  auto rep = [&](const std::string& k, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    for (size_t p; (p = s.find(k)) != std::string::npos;) s.replace(p, k.size(), buf);
+  };
+  rep("ORIGIN", origin);
+  rep("DX", a / n);
+  rep("A25", 2.5 * a);
+  rep("A2", 2 * a);
+  rep("A4", 4 * a);
+  rep("A", a);
+  if (dt > 0) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "dt = %.17g\n", dt);
+    s.insert(s.find("output_interval"), buf);
+  }
+  return s;
+}
+
+// Runs `steps` steps with the case's dt (fixed if the case sets time.dt) and returns the state.
+inline Snapshot run_steps(const SolverSetup& setup, const std::string& precision, int steps, double fixed_dt,
+                          int threads = 0) {
+  SolverSetup s = setup;
+  if (threads > 0) s.threads = threads;
+  auto solver = make_solver(s, "cpu", precision);
+  double dt_prev = 0;
+  for (int k = 0; k < steps; ++k) {
+    const double dt_stable = solver->begin_step(dt_prev);
+    const double dt = fixed_dt > 0 ? fixed_dt : dt_stable;
+    solver->end_step(dt);
+    dt_prev = dt;
+  }
+  Snapshot snap;
+  solver->snapshot(snap);
+  return snap;
+}
+
+// RMS distance between the fluid particles of two snapshots of the same case.
+inline double rms_position_difference(const Snapshot& a, const Snapshot& b) {
+  double s = 0;
+  for (size_t i = 0; i < a.n_fluid; ++i)
+    for (int d = 0; d < 3; ++d) {
+      const double e = a.pos[3 * i + d] - b.pos[3 * i + d];
+      s += e * e;
+    }
+  return std::sqrt(s / double(a.n_fluid));
+}
+
+}  // namespace gridsph::testing
