@@ -22,7 +22,7 @@ struct CaseSummary {
   double h = 0, c0 = 0, B = 0, mass = 0;
   // courant * h / c0: the viscous/acoustic time-step limit of the paper, h / (c0 + max mu), with
   // the fluid at rest (mu = 0). The force limit only matters once the fluid accelerates, so
-  // the first steps of a run take about this dt.
+  // the first steps of a run take about this dt. A fixed time.dt > 0 is returned as it is.
   double dt_estimate = 0;
   double memory_bytes = 0;  // (n_fluid + n_boundary) * bytes_per_particle
 };
