@@ -75,6 +75,7 @@ GRIDSPH_HD ForceResult<typename P::Real, D> force_of(int i, const FluidView<P, D
     for (int j = fr.begin[r]; j < fr.end[r]; ++j) {
       const auto rij = P::pair_vector(pi, P::template load<D>(f.x, f.cell, j), g);
       const Real r2 = dot(rij, rij);
+      if (!(r2 < k.kernel.support2)) continue;  // most candidates of the 3^D cells are outside 2h
       Vec<D, Real> vij;
       for (int d = 0; d < D; ++d) vij[d] = Real(vi[d] - f.v[d][j]);
       const Real rho_j = f.rho[j];
@@ -86,8 +87,7 @@ GRIDSPH_HD ForceResult<typename P::Real, D> force_of(int i, const FluidView<P, D
       const Real fw = k.kernel.grad_factor(r2);  // 0 outside the support; finite (and r_ij = 0) for j = i
       const Real s = -k.mass * (pr_i + f.p[j] / (rho_j * rho_j) + pi_ij) * fw;
       for (int d = 0; d < D; ++d) acc[d] += s * rij[d];
-      const Real amu = fw != Real(0) ? (mu < Real(0) ? -mu : mu) : Real(0);
-      max_mu = gmax(max_mu, amu);
+      max_mu = gmax(max_mu, mu < Real(0) ? -mu : mu);
     }
   if (b.n > 0) {
     const RowRanges<D> br = candidate_rows<D>(g, ci, bc.start);
@@ -95,6 +95,7 @@ GRIDSPH_HD ForceResult<typename P::Real, D> force_of(int i, const FluidView<P, D
       for (int j = br.begin[r]; j < br.end[r]; ++j) {
         const auto rij = P::pair_vector(pi, P::template load<D>(b.x, b.cell, j), g);
         const Real r2 = dot(rij, rij);
+        if (!(r2 < k.kernel.support2)) continue;
         Vec<D, Real> vij;
         for (int d = 0; d < D; ++d) vij[d] = Real(vi[d]);
         const Real vr = dot(vij, rij);
@@ -103,8 +104,7 @@ GRIDSPH_HD ForceResult<typename P::Real, D> force_of(int i, const FluidView<P, D
         const Real fw = k.kernel.grad_factor(r2);
         const Real s = -k.mass * (pr_i + pr_i + pi_ij) * fw + k.wall.factor(r2);
         for (int d = 0; d < D; ++d) acc[d] += s * rij[d];
-        const Real amu = fw != Real(0) ? (mu < Real(0) ? -mu : mu) : Real(0);
-        max_mu = gmax(max_mu, amu);
+        max_mu = gmax(max_mu, mu < Real(0) ? -mu : mu);
       }
   }
   for (int d = 0; d < D; ++d) acc[d] += k.gravity[d];
