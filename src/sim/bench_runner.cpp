@@ -1,0 +1,286 @@
+#include "sim/bench_runner.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <memory>
+#include <stdexcept>
+
+#include "case/builtin_cases.hpp"
+#include "case/case_reader.hpp"
+#include "case/particle_builder.hpp"
+
+namespace gridsph {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+size_t count_particles(const CaseConfig& c, size_t* nf, size_t* nb) {
+  const SolverSetup s = build_setup(c);
+  *nf = s.n_fluid();
+  *nb = s.n_boundary();
+  return *nf + *nb;
+}
+
+// One mode's solver and its running totals.
+struct Lane {
+  std::unique_ptr<Solver> solver;
+  double dt_prev = 0, dt_first = 0, t = 0, seconds = 0;
+  int steps = 0;
+};
+
+void step(Lane& l, const CaseConfig& cfg) {
+  const double dt_stable = l.solver->begin_step(l.dt_prev);
+  const double dt = cfg.time.dt > 0 ? cfg.time.dt : dt_stable;
+  if (l.dt_first == 0) l.dt_first = dt;
+  if (!(dt > 1e-6 * l.dt_first) || !std::isfinite(dt))
+    throw SolverError(fmt::format("{}: the time step collapsed to {:.3g} s (from {:.3g} s)", l.solver->precision(),
+                                  dt, l.dt_first));
+  l.solver->end_step(dt);
+  l.dt_prev = dt;
+  l.t += dt;
+}
+
+}  // namespace
+
+int default_bench_steps(double n) {
+  if (n <= 3e5) return 100;
+  return std::max(10, int(3e7 / n));  // 1e6: 30, 4e6: 10
+}
+
+int default_bench_warmup(double n) {
+  if (n <= 3e5) return 20;
+  return std::max(3, int(6e6 / n));  // 1e6: 6
+}
+
+ScaledCase scale_case_to_particles(const CaseConfig& cfg, double target, double tolerance) {
+  if (!(target > 0)) throw std::invalid_argument("--particles must be positive");
+  ScaledCase r;
+  r.cfg = cfg;
+  size_t count = count_particles(r.cfg, &r.n_fluid, &r.n_boundary);
+  r.builds = 1;
+  for (int it = 0; it < 4; ++it) {
+    if (std::abs(double(count) / target - 1.0) <= tolerance) break;
+    const double dx_new = r.cfg.dx * std::pow(double(count) / target, 1.0 / r.cfg.dim);
+    CaseConfig c = r.cfg;
+    c.dx = dx_new;
+    // Through the reader again, so the new dx is validated (domain, memory) before any particle
+    // is generated; the source name stays the case's.
+    c = read_case_string(write_case_toml(c), cfg.source);
+    size_t nf = 0, nb = 0;
+    const size_t n = count_particles(c, &nf, &nb);
+    ++r.builds;
+    // Keep whichever lands nearer (the lattice counts jump, so a step can overshoot).
+    if (std::abs(double(n) - target) < std::abs(double(count) - target) || it == 0) {
+      r.cfg = c;
+      count = n;
+      r.n_fluid = nf;
+      r.n_boundary = nb;
+    } else {
+      break;
+    }
+  }
+  return r;
+}
+
+const char* reference_names() { return "dsph2d, dsph3d"; }
+
+CaseConfig reference_case(const std::string& name) {
+  // Start from the built-in case for every default (physics, time, run) and replace the layout.
+  CaseConfig c = read_case_string(default_case_toml(), "<builtin dam_break_2d>");
+  c.walls.clear();
+  c.gauges = GaugeSpec{};
+  c.origin = {0, 0, 0};
+  c.h_factor = 1.414;  // DualSPHysics: h = coefh sqrt(dim) dp with coefh = 1 in 2D
+  TankSpec tank;
+  tank.layers = 1;  // DualSPHysics' dam breaks have one layer of boundary particles
+  tank.open_top = true;
+  if (name == "dsph2d") {
+    c.name = "reference_dsph2d";
+    c.source = "<reference dsph2d>";
+    c.dim = 2;
+    c.dx = 0.01;
+    c.fluid = {Box{{0, 0, 0}, {1.0, 2.0, 0}}};
+    tank.inner = Box{{0, 0, 0}, {4.0, 3.0, 0}};
+    c.domain = Box{{-0.1, -0.1, 0}, {4.1, 4.0, 0}};
+    c.physics.gravity = {0, -9.81, 0};
+  } else if (name == "dsph3d") {
+    c.name = "reference_dsph3d";
+    c.source = "<reference dsph3d>";
+    c.dim = 3;
+    c.dx = 0.0255;
+    c.h_factor = 1.414;  // kept at the 2D value so both references share h/dp
+    c.fluid = {Box{{0, 0, 0}, {1.0, 1.0, 2.0}}};
+    tank.inner = Box{{0, 0, 0}, {4.0, 1.0, 3.0}};
+    c.domain = Box{{-0.1, -0.1, -0.1}, {4.1, 1.1, 4.0}};
+    c.physics.gravity = {0, 0, -9.81};
+  } else {
+    throw std::invalid_argument(fmt::format("unknown reference '{}' (expected one of {})", name, reference_names()));
+  }
+  c.tank = tank;
+  return c;
+}
+
+std::vector<BenchResult> run_bench(const CaseConfig& cfg_in, const BenchOptions& opt) {
+  CaseConfig cfg = cfg_in;
+  if (!opt.backend.empty()) cfg.run.backend = opt.backend;
+  if (opt.threads >= 0) cfg.run.threads = opt.threads;
+  if (opt.h_factor > 0) cfg.h_factor = opt.h_factor;
+  std::vector<std::string> modes = opt.precisions;
+  if (modes.empty()) modes.push_back(cfg.run.precision);
+
+  const SolverSetup setup = build_setup(cfg);
+  const double n_all = double(setup.n_fluid() + setup.n_boundary());
+  const int steps = opt.steps >= 0 ? opt.steps : default_bench_steps(n_all);
+  const int warmup = opt.warmup >= 0 ? opt.warmup : default_bench_warmup(n_all);
+
+  std::vector<Lane> lanes(modes.size());
+  for (size_t m = 0; m < modes.size(); ++m) lanes[m].solver = make_solver(setup, cfg.run.backend, modes[m]);
+
+  for (auto& l : lanes) {
+    for (int i = 0; i < warmup; ++i) step(l, cfg);
+    l.solver->reset_times();
+  }
+  // Rounds of `chunk` steps per mode: about 10 rounds, so each mode sees the same drift in load
+  // while a mode's particles stay in cache over its few steps.
+  const int chunk = modes.size() > 1 ? std::max(1, steps / 10) : std::max(1, steps);
+  int done = 0;
+  while (done < steps) {
+    const int k = std::min(chunk, steps - done);
+    for (auto& l : lanes) {
+      const auto c0 = Clock::now();
+      for (int i = 0; i < k; ++i) step(l, cfg);
+      l.seconds += std::chrono::duration<double>(Clock::now() - c0).count();
+      l.steps += k;
+    }
+    done += k;
+  }
+
+  std::vector<BenchResult> out;
+  for (auto& l : lanes) {
+    BenchResult r;
+    r.case_name = cfg.name;
+    r.precision = l.solver->precision();
+    r.backend = l.solver->backend();
+    r.dim = cfg.dim;
+    r.threads = setup.threads > 0 ? setup.threads : omp_get_max_threads();
+    r.steps = l.steps;
+    r.warmup = warmup;
+    r.n_fluid = l.solver->n_fluid();
+    r.n_boundary = l.solver->n_boundary();
+    r.dx = cfg.dx;
+    r.h = setup.physics.h;
+    r.h_factor = cfg.h_factor;
+    r.seconds = l.seconds;
+    r.sim_time = l.t;
+    r.phases = l.solver->times();
+    r.bytes_per_particle = l.solver->bytes_per_particle();
+    out.push_back(r);
+  }
+  return out;
+}
+
+nlohmann::json bench_json(const BenchResult& r) {
+  nlohmann::json j;
+  j["case"] = r.case_name;
+  j["particles"] = r.particles();
+  j["particles_fluid"] = r.n_fluid;
+  j["particles_boundary"] = r.n_boundary;
+  j["steps"] = r.steps;
+  j["warmup"] = r.warmup;
+  j["precision"] = r.precision;
+  j["backend"] = r.backend;
+  j["threads"] = r.threads;
+  j["dim"] = r.dim;
+  j["seconds"] = r.seconds;
+  j["steps_per_s"] = r.steps_per_s();
+  j["particle_steps_per_s"] = r.particle_steps_per_s();
+  j["fluid_particle_steps_per_s"] = r.fluid_particle_steps_per_s();
+  j["phase_seconds"] = {{"search", r.phases.search},
+                        {"density", r.phases.density},
+                        {"forces", r.phases.forces},
+                        {"integrate", r.phases.integrate}};
+  j["bytes_per_particle"] = r.bytes_per_particle;
+  j["dx"] = r.dx;
+  j["h"] = r.h;
+  j["h_factor"] = r.h_factor;
+  j["sim_time"] = r.sim_time;
+  return j;
+}
+
+nlohmann::json bench_json_all(const std::vector<BenchResult>& rs) {
+  if (rs.size() == 1) return bench_json(rs[0]);
+  nlohmann::json j;
+  if (rs.empty()) return j;
+  const BenchResult& f = rs.front();
+  j["case"] = f.case_name;
+  j["particles"] = f.particles();
+  j["particles_fluid"] = f.n_fluid;
+  j["particles_boundary"] = f.n_boundary;
+  j["steps"] = f.steps;
+  j["warmup"] = f.warmup;
+  j["precision"] = "all";
+  j["backend"] = f.backend;
+  j["threads"] = f.threads;
+  j["dim"] = f.dim;
+  j["dx"] = f.dx;
+  j["h"] = f.h;
+  j["h_factor"] = f.h_factor;
+  j["modes"] = nlohmann::json::array();
+  for (const auto& r : rs) j["modes"].push_back(bench_json(r));
+  auto ratios = [&](const std::string& base) {
+    nlohmann::json o = nlohmann::json::object();
+    const auto it = std::find_if(rs.begin(), rs.end(), [&](const BenchResult& r) { return r.precision == base; });
+    if (it == rs.end() || !(it->seconds > 0)) return o;
+    for (const auto& r : rs) o[r.precision] = r.seconds / it->seconds;
+    return o;
+  };
+  j["ratio_to_double"] = ratios("double");
+  j["ratio_to_single"] = ratios("single");
+  return j;
+}
+
+std::string format_bench(const BenchResult& r) {
+  const double tot = r.phases.total();
+  auto share = [&](double s) { return tot > 0 ? 100.0 * s / tot : 0.0; };
+  std::string s;
+  s += fmt::format("bench       {} ({}D), precision {}, backend {}, {} threads\n", r.case_name, r.dim, r.precision,
+                   r.backend, r.threads);
+  s += fmt::format("particles   {} fluid + {} boundary = {}\n", r.n_fluid, r.n_boundary, r.particles());
+  s += fmt::format("resolution  dx = {:.6g} m, h = {:.6g} m (h/dx = {:.4g})\n", r.dx, r.h, r.h_factor);
+  s += fmt::format("steps       {} timed after {} warm-up, {:.4g} s simulated\n", r.steps, r.warmup, r.sim_time);
+  s += fmt::format("time        {:.4f} s, {:.2f} steps/s\n", r.seconds, r.steps_per_s());
+  s += fmt::format("throughput  {:.4g} particle-steps/s (all particles), {:.4g} (fluid only)\n",
+                   r.particle_steps_per_s(), r.fluid_particle_steps_per_s());
+  s += fmt::format("phases      search {:.4f} s ({:.1f}%), density {:.4f} s ({:.1f}%), forces {:.4f} s ({:.1f}%), "
+                   "integrate {:.4f} s ({:.1f}%)\n",
+                   r.phases.search, share(r.phases.search), r.phases.density, share(r.phases.density),
+                   r.phases.forces, share(r.phases.forces), r.phases.integrate, share(r.phases.integrate));
+  s += fmt::format("memory      {:.1f} bytes per particle, {:.1f} MiB\n", r.bytes_per_particle,
+                   r.bytes_per_particle * double(r.particles()) / (1024.0 * 1024.0));
+  return s;
+}
+
+std::string format_ratios(const std::vector<BenchResult>& rs) {
+  auto find = [&](const std::string& m) -> const BenchResult* {
+    for (const auto& r : rs)
+      if (r.precision == m) return &r;
+    return nullptr;
+  };
+  const BenchResult* d = find("double");
+  const BenchResult* f = find("single");
+  std::string s = "mode     seconds   p-steps/s   time/double  time/single  bytes/particle\n";
+  for (const auto& r : rs) {
+    const std::string rd = d && d->seconds > 0 ? fmt::format("{:.3f}", r.seconds / d->seconds) : "-";
+    const std::string rf = f && f->seconds > 0 ? fmt::format("{:.3f}", r.seconds / f->seconds) : "-";
+    s += fmt::format("{:<8} {:>8.4f}  {:>10.4g}  {:>11}  {:>11}  {:>14.1f}\n", r.precision, r.seconds,
+                     r.particle_steps_per_s(), rd, rf, r.bytes_per_particle);
+  }
+  return s;
+}
+
+}  // namespace gridsph
