@@ -1,0 +1,21 @@
+#pragma once
+// The CUDA backend, seen from host code: only host-callable declarations (no CUDA headers), so
+// make_solver.cpp and the tests include it with the host compiler. Kernels live in the .cu files.
+#include <memory>
+#include <string>
+
+#include "sim/solver.hpp"
+
+namespace gridsph {
+
+// True when the CUDA runtime finds at least one usable device. Any error from the first runtime
+// call (no driver, driver too old, no device) means "no device"; `why` then gets the runtime's
+// message. Never throws.
+bool cuda_device_available(std::string* why = nullptr);
+
+// The CUDA solver for `precision` ("double", "single", "grid", "gridf") and setup.dim 1, 2 or 3.
+// Throws BackendUnavailable when no device is present, std::invalid_argument for an unknown
+// precision or dimension.
+std::unique_ptr<Solver> make_cuda_solver(const SolverSetup& setup, const std::string& precision);
+
+}  // namespace gridsph
