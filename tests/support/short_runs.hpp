@@ -56,9 +56,9 @@ output_interval = 0.01
 
 // Runs `steps` steps with the case's dt (fixed if the case sets time.dt) and returns the state.
 inline Snapshot run_steps(const SolverSetup& setup, const std::string& precision, int steps, double fixed_dt,
-                          int threads = 0) {
+                          int threads = 1) {
   SolverSetup s = setup;
-  if (threads > 0) s.threads = threads;
+  s.threads = threads;
   auto solver = make_solver(s, "cpu", precision);
   double dt_prev = 0;
   for (int k = 0; k < steps; ++k) {
