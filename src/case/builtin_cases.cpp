@@ -45,10 +45,11 @@ rho0 = 1000.0          # reference density of water [kg/m^3]
 gravity = [0.0, -9.81] # [m/s^2], down the vertical axis
 c0_factor = 10.0       # c0 = 10 sqrt(g H), H the column height 2a: Mach ~ 0.1, density varies ~1 %
 gamma = 7.0            # Tait equation exponent
-alpha = 1.0            # artificial viscosity (linear term)
-beta = 1.0             # artificial viscosity (quadratic term)
+alpha = 1.0            # artificial viscosity (linear term), as in the paper
+beta = 1.0             # artificial viscosity (quadratic term), as in the paper
 phi_factor = 0.1       # phi = 0.1 h, keeps the viscosity finite for close particles
 clamp_negative_pressure = true   # no tension at the free surface
+wall_viscosity = false          # free-slip walls: no artificial viscosity against wall particles
 wall_D = 0.0           # boundary repulsion strength; 0: 5 g H (Monaghan 1994)
 wall_r0_factor = 1.0   # boundary repulsion range r0 = dx
 

@@ -167,6 +167,7 @@ void read_physics(const View& s, CaseConfig& c) {
   p.phi_factor = s.number("phi_factor", p.phi_factor);
   s.positive("phi_factor", p.phi_factor);
   p.clamp_negative_pressure = s.boolean("clamp_negative_pressure", p.clamp_negative_pressure);
+  p.wall_viscosity = s.boolean("wall_viscosity", p.wall_viscosity);
   p.wall_D = s.number("wall_D", p.wall_D);
   s.non_negative("wall_D", p.wall_D);
   p.wall_r0_factor = s.number("wall_r0_factor", p.wall_r0_factor);

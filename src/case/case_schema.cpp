@@ -13,7 +13,7 @@ const std::vector<SchemaSection>& case_schema() {
       {"tank", false, {"min", "max", "layers", "open_top"}},
       {"wall", true, {"min", "max"}},
       {"physics", false, {"rho0", "gravity", "c0_factor", "c0", "h_max", "gamma", "alpha", "beta",
-                          "phi_factor", "clamp_negative_pressure", "wall_D", "wall_r0_factor"}},
+                          "phi_factor", "clamp_negative_pressure", "wall_viscosity", "wall_D", "wall_r0_factor"}},
       {"time", false, {"t_end", "courant", "dt", "output_interval", "frame_every", "checkpoint_interval"}},
       {"run", false, {"precision", "backend", "threads"}},
       {"gauges", false, {"a", "front_min_neighbours", "column_band", "column_wall_x", "probe"}},

@@ -37,9 +37,9 @@ std::string write_case_toml(const CaseConfig& c) {
   const PhysicsSpec& p = c.physics;
   s += fmt::format(
       "\n[physics]\nrho0 = {}\ngravity = {}\nc0_factor = {}\nc0 = {}\nh_max = {}\ngamma = {}\nalpha = {}\n"
-      "beta = {}\nphi_factor = {}\nclamp_negative_pressure = {}\nwall_D = {}\nwall_r0_factor = {}\n",
+      "beta = {}\nphi_factor = {}\nclamp_negative_pressure = {}\nwall_viscosity = {}\nwall_D = {}\nwall_r0_factor = {}\n",
       num(p.rho0), vec(p.gravity, D), num(p.c0_factor), num(p.c0), num(p.h_max), num(p.gamma), num(p.alpha),
-      num(p.beta), num(p.phi_factor), boolean(p.clamp_negative_pressure), num(p.wall_D), num(p.wall_r0_factor));
+      num(p.beta), num(p.phi_factor), boolean(p.clamp_negative_pressure), boolean(p.wall_viscosity), num(p.wall_D), num(p.wall_r0_factor));
   const TimeSpec& t = c.time;
   s += fmt::format(
       "\n[time]\nt_end = {}\ncourant = {}\ndt = {}\noutput_interval = {}\nframe_every = {}\n"

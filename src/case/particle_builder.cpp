@@ -182,6 +182,7 @@ SolverSetup build_setup(const CaseConfig& c) {
   if (!(p.wall_D > 0)) p.wall_D = 0.1 * p.c0 * p.c0;
   p.wall_r0 = ph.wall_r0_factor * dx;
   p.clamp_negative_pressure = ph.clamp_negative_pressure;
+  p.wall_viscosity = ph.wall_viscosity;
   p.courant = c.time.courant;
   return s;
 }

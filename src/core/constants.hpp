@@ -16,6 +16,7 @@ struct Constants {
   ArtificialViscosity<T> visc;
   WallRepulsion<T> wall;
   Vec<D, T> gravity;
+  T wall_visc;  // 1: artificial viscosity against wall particles, 0: free-slip walls
   T mass;
   T h;
   T courant;
@@ -28,6 +29,7 @@ struct Constants {
     c.visc = ArtificialViscosity<T>{T(p.alpha), T(p.beta), T(p.h), T(p.phi * p.phi)};
     c.wall = WallRepulsion<T>{T(p.wall_D), T(p.wall_r0 * p.wall_r0)};
     for (int d = 0; d < D; ++d) c.gravity[d] = T(p.gravity[d]);
+    c.wall_visc = p.wall_viscosity ? T(1) : T(0);
     c.mass = T(p.mass);
     c.h = T(p.h);
     c.courant = T(p.courant);

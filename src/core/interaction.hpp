@@ -48,7 +48,9 @@ struct ForceResult {
 // Fluid neighbours contribute as in (7). A boundary neighbour j mirrors particle i (p_j = p_i,
 // rho_j = rho_i, c_j = c_i) and is at rest, so the wall supplies the pressure support that the
 // missing fluid would have supplied; the Lennard-Jones repulsion (boundary_force.hpp) stops any
-// particle that still comes closer than r0.
+// particle that still comes closer than r0. Walls are free-slip by default: the artificial
+// viscosity acts against wall particles only with physics.wall_viscosity (it then slows the
+// drainage along the walls noticeably at coarse resolution, see docs/physics.md).
 // The time-step bound combines the force and viscous conditions of Monaghan (1992):
 //   dt_i = min( sqrt(h/|a_i|), h / (c_i + 0.6 (alpha c_i + beta max_j |mu_ij|)) ).
 template <class P, int D>
@@ -100,7 +102,7 @@ GRIDSPH_HD ForceResult<typename P::Real, D> force_of(int i, const FluidView<P, D
         for (int d = 0; d < D; ++d) vij[d] = Real(vi[d]);
         const Real vr = dot(vij, rij);
         const Real mu = k.visc.mu(vr, r2);
-        const Real pi_ij = k.visc.pi(vr, mu, c_i, rho_i);
+        const Real pi_ij = k.wall_visc * k.visc.pi(vr, mu, c_i, rho_i);
         const Real fw = k.kernel.grad_factor(r2);
         const Real s = -k.mass * (pr_i + pr_i + pi_ij) * fw + k.wall.factor(r2);
         for (int d = 0; d < D; ++d) acc[d] += s * rij[d];

@@ -19,6 +19,7 @@ struct PhysicsParams {
   double wall_D = 0;         // boundary repulsion strength D [m^2/s^2]
   double wall_r0 = 0;        // boundary repulsion range r0 [m]
   bool clamp_negative_pressure = true;  // p = max(p, 0): no tension at the free surface
+  bool wall_viscosity = false;          // artificial viscosity also against (resting) wall particles
   double courant = 0.2;      // dt = courant * min(dt_force, dt_viscous)
 };
 

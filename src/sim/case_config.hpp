@@ -48,6 +48,7 @@ struct PhysicsSpec {
   double beta = 1.0;
   double phi_factor = 0.1;     // phi = phi_factor * h
   bool clamp_negative_pressure = true;
+  bool wall_viscosity = false;  // artificial viscosity between fluid and wall particles (no-slip-like); off: free slip
   double wall_D = 0;           // 0: 5 |g| H_max (Monaghan 1994)
   double wall_r0_factor = 1.0; // r0 = wall_r0_factor * dx
 };

@@ -1,0 +1,104 @@
+// Validation against Martin & Moyce (1952), the 2D dam break of a column a wide and 2a high:
+// the surge front Z = x_front / a and the residual column height H = h / (2a) against
+// T = t sqrt(2g/a) (validation/martin_moyce_1952_*.csv, copied from the experiment's tables).
+// SPH runs a little ahead of this experiment (the gate did not open instantly), so the accepted
+// band is Z_sim - Z_exp in [-0.05, +0.35] for 0.8 <= T <= 3, and |H_sim - H_exp| <= 0.05.
+// Resolution dx = a/40 (the shipped dam_break_2d case refined a little, 3200 fluid particles) with
+// the validation viscosity alpha = 0.1, beta = 0 and free-slip walls, as in
+// cases/dam_break_2d_fine.toml; the paper's alpha = beta = 1 is far more dissipative at this
+// resolution, slows the front and holds the column up (see docs/results.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "case/case_reader.hpp"
+#include "io/csv_writer.hpp"
+#include "sim/run_loop.hpp"
+
+using namespace gridsph;
+
+namespace {
+
+struct Series {
+  std::vector<double> t, v;
+};
+
+// Linear interpolation of a series at x (x inside its range).
+double interp(const Series& s, double x) {
+  for (size_t i = 1; i < s.t.size(); ++i)
+    if (s.t[i] >= x) {
+      const double w = (x - s.t[i - 1]) / (s.t[i] - s.t[i - 1]);
+      return s.v[i - 1] + w * (s.v[i] - s.v[i - 1]);
+    }
+  return s.v.back();
+}
+
+// Reads columns (by name) of a CSV with '#' comment lines.
+Series read_columns(const std::string& path, const std::string& xcol, const std::string& ycol) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  std::string line;
+  std::vector<std::string> header;
+  Series s;
+  int xi = -1, yi = -1;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (header.empty()) {
+      header = cells;
+      for (size_t i = 0; i < cells.size(); ++i) {
+        if (cells[i] == xcol) xi = int(i);
+        if (cells[i] == ycol) yi = int(i);
+      }
+      continue;
+    }
+    s.t.push_back(std::stod(cells.at(xi)));
+    s.v.push_back(std::stod(cells.at(yi)));
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(Validation, DamBreakFollowsMartinMoyce) {
+  const std::string src = GRIDSPH_SOURCE_DIR;
+  const auto out = std::filesystem::temp_directory_path() / "gridsph_validation_mm";
+  CaseConfig cfg = read_case_file(src + "/cases/dam_break_2d.toml",
+                                  {"physics.alpha=0.1", "physics.beta=0.0", "resolution.dx=0.00142875", "time.t_end=0.175",
+                                   "time.frame_every=0"});
+  RunOptions opt;
+  opt.out_dir = out.string();
+  opt.overwrite = true;
+  opt.quiet = true;
+  const RunResult r = run_case(cfg, opt);
+  ASSERT_EQ(r.status, "completed") << r.message;
+
+  const Series z = read_columns((out / "gauges.csv").string(), "T", "Z");
+  const Series h = read_columns((out / "gauges.csv").string(), "T", "H");
+  const Series z_exp = read_columns(src + "/validation/martin_moyce_1952_front_n2.csv", "T", "Z");
+  const Series h_exp = read_columns(src + "/validation/martin_moyce_1952_height_n2.csv", "T", "H");
+  ASSERT_GT(z_exp.t.size(), 10u);
+  int checked = 0;
+  for (size_t i = 0; i < z_exp.t.size(); ++i) {
+    const double T = z_exp.t[i];
+    if (T < 0.8 || T > 3.0) continue;
+    const double dz = interp(z, T) - z_exp.v[i];
+    std::printf("front  T = %.2f  Z_exp = %.2f  Z_sim = %.3f  diff %+.3f\n", T, z_exp.v[i], interp(z, T), dz);
+    EXPECT_GE(dz, -0.05) << "T = " << T;
+    EXPECT_LE(dz, 0.35) << "T = " << T;
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
+  for (size_t i = 0; i < h_exp.t.size(); ++i) {
+    const double T = h_exp.t[i];
+    if (T > 3.0) continue;
+    const double dh = interp(h, T) - h_exp.v[i];
+    std::printf("height T = %.2f  H_exp = %.2f  H_sim = %.3f  diff %+.3f\n", T, h_exp.v[i], interp(h, T), dh);
+    EXPECT_LE(std::abs(dh), 0.05) << "T = " << T;
+  }
+}
