@@ -9,7 +9,7 @@ const char* default_case_toml() {
 # of a tank 4a long and is released at t = 0. Coordinates are in metres, in the case frame; the
 # vertical axis is the last one (y in 2D), gravity points down it.
 #
-# With dx = a/32 the case has 2048 fluid and 978 boundary particles (3026 in all, the paper
+# With dx = a/32 the case has 2048 fluid and 1362 boundary particles (3410 in all, the paper
 # used about 2866); `gridsph check cases/dam_break_2d.toml` prints these counts.
 
 [case]
@@ -19,10 +19,10 @@ origin = [0.0, 0.0]    # translation of the whole case; positions below are rela
 
 [domain]
 # Particles leaving this box stop the run. The tank's outer wall lies at x = -3dx .. 4a + 3dx and
-# y >= -3dx; the box adds a few dx around it and reaches up to 4a (a above the open top) so that
+# y >= -3dx; the box adds a few dx around it and reaches up to 10a (5a above the open top) so that
 # the splash off the far wall stays inside.
 min = [-0.012, -0.012]
-max = [0.241, 0.2286]  # x: 4a + 12.4 mm, y: 4a
+max = [0.241, 0.5715]  # x: 4a + 12.4 mm, y: 10a (the jet up the far wall reaches 4a)
 
 [resolution]
 dx = 0.0017859375      # a/32, the initial particle spacing
@@ -34,9 +34,9 @@ min = [0.0, 0.0]
 max = [0.05715, 0.1143]   # [a, 2a]
 
 [tank]
-# Inner box of the tank, 4a long and 3a high, walled by boundary particles on the same lattice.
+# Inner box of the tank, 4a long and 5a high (the run-up on the far wall stays inside), walled by boundary particles on the same lattice.
 min = [0.0, 0.0]
-max = [0.2286, 0.17145]   # [4a, 3a]
+max = [0.2286, 0.28575]   # [4a, 5a]
 layers = 0             # boundary layers; 0: ceil(2h/dx) = 3, enough to fill a wall particle's support
 open_top = true        # no lid
 
