@@ -177,10 +177,20 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     return t0;
   };
 
+  double next_checkpoint = cfg.time.checkpoint_interval > 0
+                               ? (std::floor(ls.t / cfg.time.checkpoint_interval) + 1) * cfg.time.checkpoint_interval
+                               : 0;
   const auto t_loop = Clock::now();
   double dt_first = 0;
   try {
     for (;;) {
+      // Periodic checkpoint, taken where an interrupt's would be (before begin_step).
+      if (cfg.time.checkpoint_interval > 0 && ls.t >= next_checkpoint) {
+        const auto t0 = Clock::now();
+        write_checkpoint((dir / "checkpoint.bin").string(), *solver, ls);
+        next_checkpoint = (std::floor(ls.t / cfg.time.checkpoint_interval) + 1) * cfg.time.checkpoint_interval;
+        out_seconds += since(t0);
+      }
       const bool stop_now = g_interrupt.load() > 0 || (opt.max_steps >= 0 && ls.step - step0 >= opt.max_steps);
       if (stop_now) {
         // Interrupted: checkpoint the state as it is before begin_step (begin_step is a pure

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Install what is needed, build (with the CUDA backend where nvcc exists), run every test.
+# GPU tests skip with a message when no CUDA device is present.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh
+bash scripts/build.sh
+cd build && ctest --output-on-failure --timeout 1500
