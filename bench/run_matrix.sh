@@ -8,7 +8,9 @@
 # usage: bench/run_matrix.sh [OUTDIR]          OUTDIR defaults to bench/results (not committed)
 # env:   BIN (gridsph binary, default build-bench/gridsph), THREADS (2), LIMIT (seconds per call,
 #        600), SIZES ("2e4 2e5 1e6"), DIMS ("2 3"), REFERENCE (1: also the dsph2d/dsph3d runs),
-#        MODES (all, or a comma list such as double,grid)
+#        MODES (all, or a comma list such as double,grid), OMP_WAIT_POLICY (passive: idle OpenMP
+#        threads sleep instead of spinning, which on a shared, oversubscribed machine is many times
+#        faster; set OMP_WAIT_POLICY=active on a dedicated one). SIZES="" or DIMS="": none of those.
 # Steps per size (timed / warm-up): 2e4 100/20, 2e5 20/5, 1e6 5/2 (3D 1e6: 3/1), references
 # 100/20 (2D) and 10/3 (3D). Each call is bounded by `timeout $LIMIT`; a call that fails or
 # times out is logged and skipped.
@@ -18,11 +20,12 @@ OUTDIR=${1:-$ROOT/bench/results}
 BIN=${BIN:-$ROOT/build-bench/gridsph}
 THREADS=${THREADS:-2}
 LIMIT=${LIMIT:-600}
-SIZES=${SIZES:-"2e4 2e5 1e6"}
-DIMS=${DIMS:-"2 3"}
+SIZES=${SIZES-"2e4 2e5 1e6"}
+DIMS=${DIMS-"2 3"}
 REFERENCE=${REFERENCE:-1}
 MODES=${MODES:-all}
 CASE3D=$ROOT/cases/dam_break_3d.toml
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 
 mkdir -p "$OUTDIR"
 STAMP=$(date -u +%Y%m%dT%H%M%SZ)
@@ -34,7 +37,7 @@ MD=$OUTDIR/matrix-$STAMP.md
 : >"$LOG"
 COMMIT=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
 DIRTY=$(git -C "$ROOT" status --porcelain --untracked-files=no 2>/dev/null | grep -q . && echo "+dirty" || true)
-echo "# gridsph bench matrix, $STAMP, commit $COMMIT$DIRTY, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$LOG"
+echo "# gridsph bench matrix, $STAMP, commit $COMMIT$DIRTY, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), threads $THREADS, OMP_WAIT_POLICY=$OMP_WAIT_POLICY" | tee -a "$LOG"
 
 steps_for() {  # SIZE DIM -> "K W"
   case "$1" in
