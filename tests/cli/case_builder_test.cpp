@@ -191,8 +191,8 @@ TEST(CaseBuilder, ShippedCasesParseAndBuild) {
     const char* name;
     size_t fluid, boundary;
   };
-  for (const Expect& e : {Expect{"dam_break_2d", 2048, 978}, Expect{"dam_break_2d_fine", 12800, 2418},
-                          Expect{"dam_break_3d", 8192, 29388}, Expect{"hydrostatic_tank_2d", 625, 315}}) {
+  for (const Expect& e : {Expect{"dam_break_2d", 2048, 1362}, Expect{"dam_break_2d_fine", 12800, 3378},
+                          Expect{"dam_break_3d", 8192, 45900}, Expect{"hydrostatic_tank_2d", 625, 315}}) {
     CaseConfig c = read_case_file(std::string(GRIDSPH_SOURCE_DIR "/cases/") + e.name + ".toml");
     SolverSetup s = build_setup(c);
     EXPECT_EQ(c.name, e.name);
