@@ -115,3 +115,30 @@ TEST(Solver, FarFromOriginGridKeepsAccuracySingleDegrades) {
   std::printf("RMS position error / dx vs double: origin grid %.3g single %.3g; far grid %.3g single %.3g\n",
               e_grid0, e_single0, e_grid, e_single);
 }
+
+// The 2D dam break in every mode, through the impact on the far wall (t = 0.25 s, T = 4.6) at
+// dx = a/16: every run completes, no particle is lost, and the front reaches the far wall.
+TEST(Solver, DamBreakThroughWallImpactInEveryMode) {
+  const double a = 0.05715;
+  for (const char* prec : {"double", "single", "grid", "gridf"}) {
+    SolverSetup setup = build_setup(read_case_string(small_dam_break_toml(16), "<test>"));
+    setup.threads = 1;
+    auto solver = make_solver(setup, "cpu", prec);
+    double t = 0, dt_prev = 0;
+    while (t < 0.25) {  // a particle leaving the domain or a non-finite value throws SolverError
+      const double dt = solver->begin_step(dt_prev);
+      solver->end_step(dt);
+      t += dt;
+      dt_prev = dt;
+    }
+    Snapshot s;
+    solver->snapshot(s);
+    double x_max = 0;
+    for (size_t i = 0; i < s.n_fluid; ++i) {
+      const double x = s.pos[3 * i], y = s.pos[3 * i + 1];
+      EXPECT_TRUE(x > 0 && x < 4 * a && y > 0) << prec << " particle " << i << " outside the tank";
+      x_max = std::max(x_max, x);
+    }
+    EXPECT_GT(x_max, 4 * a - a / 16) << prec << ": the front did not reach the far wall";
+  }
+}

@@ -156,6 +156,18 @@ def test_help_and_version():
     assert r.returncode == 0 and "particles" in r.stdout, r.stdout
 
 
+def test_every_shipped_case_runs():
+    """Each shipped case runs a few milliseconds of simulated time and completes."""
+    for case in sorted(os.listdir(os.path.join(SRC, "cases"))):
+        if not case.endswith(".toml"):
+            continue
+        out = os.path.join(TMP, "case_" + case[:-5])
+        r = run(["run", os.path.join(SRC, "cases", case), "--out", out, "--t-end", "0.004", "--quiet"])
+        assert r.returncode == 0, (case, r.stderr)
+        info = json.load(open(os.path.join(out, "run.json")))
+        assert info["status"] == "completed" and info["steps"] > 0, (case, info["status"])
+
+
 def test_every_shipped_case_checks():
     for case in sorted(os.listdir(os.path.join(SRC, "cases"))):
         if case.endswith(".toml"):
