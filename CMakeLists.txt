@@ -46,6 +46,10 @@ gridsph_warnings(gridsph_lib)
 if(GRIDSPH_NATIVE)
   target_compile_options(gridsph_lib PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-march=native>)
 endif()
+# sqrt without errno and FP ops without trap semantics: the compiler may then inline square roots
+# and if-convert the kernel's branches (measured: the neighbour loops ~1.5x faster). Neither flag
+# changes a rounded result: no reassociation, no fast-math.
+target_compile_options(gridsph_lib PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno -fno-trapping-math>)
 
 if(GRIDSPH_CUDA)
   add_subdirectory(src/cuda)

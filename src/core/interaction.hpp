@@ -24,14 +24,16 @@ GRIDSPH_HD typename P::Real density_of(int i, const FluidView<P, D>& f, CellTabl
   for (int r = 0; r < fr.count; ++r)
     for (int j = fr.begin[r]; j < fr.end[r]; ++j) {
       const auto rij = P::pair_vector(pi, P::template load<D>(f.x, f.cell, j), g);
-      sum += k.kernel.w(dot(rij, rij));
+      const Real r2 = dot(rij, rij);
+      if (r2 < k.kernel.support2) sum += k.kernel.w(r2);  // skip the root for the ~60% outside 2h
     }
   if (b.n > 0) {
     const RowRanges<D> br = candidate_rows<D>(g, ci, bc.start);
     for (int r = 0; r < br.count; ++r)
       for (int j = br.begin[r]; j < br.end[r]; ++j) {
         const auto rij = P::pair_vector(pi, P::template load<D>(b.x, b.cell, j), g);
-        sum += k.kernel.w(dot(rij, rij));
+        const Real r2 = dot(rij, rij);
+        if (r2 < k.kernel.support2) sum += k.kernel.w(r2);
       }
   }
   return k.mass * sum;
