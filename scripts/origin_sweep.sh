@@ -5,14 +5,17 @@
 # Usage: scripts/origin_sweep.sh CASE.toml OUT [extra gridsph compare options...]
 #   e.g. scripts/origin_sweep.sh cases/dam_break_2d.toml runs/origin --t-end 0.3 --threads 2
 # Environment: GRIDSPH (the program; default: the newest build*/gridsph of this repo, else
-#   gridsph on PATH), MODES (default double,grid,single), FACTORS (default "0 1e2 1e3 1e4 1e5").
+#   gridsph on PATH), MODES (default double,grid,single), FACTORS (default "0 1e2 1e3 1e4 1e5"),
+#   RUN_TIMEOUT (seconds per translation, default none: far out, single can shrink its time step
+#   until it crawls; on the timeout gridsph gets SIGTERM, records the run as interrupted in
+#   run.json and compare.csv, and the sweep goes on).
 # Writes OUT/origin_<k>/ (one gridsph compare folder per translation; origin_0 holds the
 # reference), then OUT/origin_sweep.csv and OUT/origin_sweep.png (scripts/plot_origin_sweep.py).
 # A run that fails far from the origin (instability, a particle lost: status in run.json and
 # compare.csv) is recorded and the sweep goes on; the script exits 0 if the table was written.
 set -u
 if [ $# -lt 2 ]; then
-  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,/^set -u/p' "$0" | grep '^#' | sed 's/^# \{0,1\}//'
   exit 2
 fi
 CASE=$1
@@ -49,7 +52,11 @@ for K in $FACTORS; do
     ARGS+=(--reference "$REF")
   fi
   echo "origin_sweep: k = $K, origin = $ORIGIN" | tee -a "$LOG"
-  "$GRIDSPH" "${ARGS[@]}" "$@" >> "$LOG" 2>&1
+  if [ -n "${RUN_TIMEOUT:-}" ]; then
+    timeout -s TERM -k 60 "$RUN_TIMEOUT" "$GRIDSPH" "${ARGS[@]}" "$@" >> "$LOG" 2>&1
+  else
+    "$GRIDSPH" "${ARGS[@]}" "$@" >> "$LOG" 2>&1
+  fi
   RC=$?
   echo "origin_sweep: k = $K: gridsph exited $RC" | tee -a "$LOG"
   echo "$RC" > "$DIR.rc" 2>/dev/null || true

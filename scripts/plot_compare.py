@@ -12,7 +12,8 @@ gauges.csv, run.json, case.toml and frames.pvd; writes into OUT:
   fig7_particles.png    the particles at time T (default: each run's last frame), one panel per
                         mode, fluid coloured by speed (or pressure), boundary grey
 The Martin & Moyce folder: --validation DIR, else $GRIDSPH_VALIDATION_DIR, else
-<repo>/../shared/validation (the folder `shared` next to the repository root); without it
+<repo>/validation, else <repo>/../shared/validation (the folder `shared` next to the
+repository root), whichever holds martin_moyce_1952_front_n2.csv; without it
 fig5 has no experimental points (a note is printed). Needs matplotlib and python3-vtk9.
 Exits 1 with a message if OUT has no compare.csv or a figure cannot be made.
 """
@@ -55,7 +56,10 @@ def validation_dir(arg):
     if env:
         return env
     repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    return os.path.join(os.path.dirname(repo), "shared", "validation")
+    for d in (os.path.join(repo, "validation"), os.path.join(os.path.dirname(repo), "shared", "validation")):
+        if os.path.isfile(os.path.join(d, "martin_moyce_1952_front_n2.csv")):
+            return d
+    return os.path.join(repo, "validation")
 
 
 def read_compare(out):

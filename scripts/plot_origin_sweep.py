@@ -9,8 +9,9 @@ the untranslated double run) and each run's run.json. Writes
                         max_abs_dev,mse_H,mse_xcom,n_times,message
                         (status from run.json; "no_compare" when gridsph compare wrote no
                         compare.csv for that translation)
-  OUT/origin_sweep.png  MSE of Z against k, log-log (k = 0 drawn at the left edge; failed runs
-                        marked with an x at the value over the times they reached)
+  OUT/origin_sweep.png  MSE of Z against k, log-log (k = 0 drawn at the left edge; a run that
+                        did not complete, failed or interrupted, is marked with an x at its
+                        value over the output times it reached)
 """
 import csv
 import glob
@@ -89,7 +90,7 @@ def main(argv):
     ax.set_xticks(ticks, ["0"] + [f"1e{int(round(math.log10(k)))}" if k > 0 else "0" for k in ks])
     ax.set_xlabel("translation of the case [a]")
     ax.set_ylabel("MSE of Z against the untranslated double run")
-    ax.set_title("Origin sweep (x: run failed)")
+    ax.set_title("Origin sweep (x: run did not complete)")
     ax.grid(alpha=0.3, which="both")
     ax.legend()
     fig.tight_layout()

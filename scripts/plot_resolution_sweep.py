@@ -15,8 +15,8 @@ the experiment's ran on). Writes
                             h_points,h_mean_abs_dev,h_max_abs_dev,h_rms
                             (deviation = simulated - experimental, in Z resp. H units)
   OUT/resolution_sweep.png  Z(T) and H(T) per resolution with the experimental points
-Validation folder: --validation DIR, else $GRIDSPH_VALIDATION_DIR, else ../shared/validation
-next to the repository root.
+Validation folder: --validation DIR, else $GRIDSPH_VALIDATION_DIR, else <repo>/validation, else
+../shared/validation next to the repository root.
 """
 import argparse
 import csv

@@ -8,13 +8,14 @@
 #   gridsph on PATH), CASE (default: cases/dam_break_2d.toml of this repo), DIVS (default
 #   "16 32 64": dx = a / DIV), PRECISION (default double), T_SHIFT (default 0: shift of the
 #   simulated T before comparing, e.g. 0.2 for the gate opening of the experiment),
-#   GRIDSPH_VALIDATION_DIR (the Martin & Moyce CSVs; default ../shared/validation next to the repo).
+#   GRIDSPH_VALIDATION_DIR (the Martin & Moyce CSVs; default <repo>/validation, else
+#   ../shared/validation next to the repo).
 # Writes OUT/dx_a<DIV>/ (one gridsph run folder each), then OUT/resolution_sweep.csv and
 # OUT/resolution_sweep.png (scripts/plot_resolution_sweep.py). A failed run is recorded (a run
 # gridsph refused, e.g. a tank that no longer fits the domain at coarse dx, as status exit_<rc>).
 set -u
 if [ $# -lt 1 ]; then
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,/^set -u/p' "$0" | grep '^#' | sed 's/^# \{0,1\}//'
   exit 2
 fi
 OUT=$1
