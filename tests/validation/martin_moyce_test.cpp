@@ -3,7 +3,7 @@
 // T = t sqrt(2g/a) (validation/martin_moyce_1952_*.csv, copied from the experiment's tables).
 // SPH runs a little ahead of this experiment (the gate did not open instantly), so the accepted
 // band is Z_sim - Z_exp in [-0.05, +0.35] for 0.8 <= T <= 3, and |H_sim - H_exp| <= 0.05.
-// Resolution dx = a/40 (the shipped dam_break_2d case refined a little, 3200 fluid particles) with
+// Resolution dx = a/48 (the shipped dam_break_2d case refined, 4608 fluid particles) with
 // the validation viscosity alpha = 0.1, beta = 0 and free-slip walls, as in
 // cases/dam_break_2d_fine.toml; the paper's alpha = beta = 1 is far more dissipative at this
 // resolution, slows the front and holds the column up (see docs/results.md).
@@ -69,7 +69,8 @@ TEST(Validation, DamBreakFollowsMartinMoyce) {
   const std::string src = GRIDSPH_SOURCE_DIR;
   const auto out = std::filesystem::temp_directory_path() / "gridsph_validation_mm";
   CaseConfig cfg = read_case_file(src + "/cases/dam_break_2d.toml",
-                                  {"physics.alpha=0.1", "physics.beta=0.0", "resolution.dx=0.00142875", "time.t_end=0.175",
+                                  {"physics.alpha=0.1", "physics.beta=0.0", "resolution.dx=0.00119062500", "time.t_end=0.175",
+                                   "time.output_interval=0.0025",
                                    "time.frame_every=0"});
   RunOptions opt;
   opt.out_dir = out.string();
@@ -97,8 +98,16 @@ TEST(Validation, DamBreakFollowsMartinMoyce) {
   for (size_t i = 0; i < h_exp.t.size(); ++i) {
     const double T = h_exp.t[i];
     if (T > 3.0) continue;
-    const double dh = interp(h, T) - h_exp.v[i];
-    std::printf("height T = %.2f  H_exp = %.2f  H_sim = %.3f  diff %+.3f\n", T, h_exp.v[i], interp(h, T), dh);
+    // The simulated height is the top particle of a 2dx band at the wall, which steps by a
+    // particle at a time; it is averaged over |T - T_exp| <= 0.1 (the experiment read its height
+    // off 0.25-inch marks, steps of 0.056 in H).
+    double sum = 0;
+    int cnt = 0;
+    for (size_t k = 0; k < h.t.size(); ++k)
+      if (std::abs(h.t[k] - T) <= 0.1) sum += h.v[k], ++cnt;
+    ASSERT_GT(cnt, 2);
+    const double dh = sum / cnt - h_exp.v[i];
+    std::printf("height T = %.2f  H_exp = %.2f  H_sim = %.3f  diff %+.3f\n", T, h_exp.v[i], sum / cnt, dh);
     EXPECT_LE(std::abs(dh), 0.05) << "T = " << T;
   }
 }
