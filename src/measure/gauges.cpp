@@ -166,6 +166,9 @@ std::vector<double> measure_gauges(const Snapshot& s, const GaugeSpec& spec, con
   std::vector<double> row;
   row.push_back(s.t);
   row.push_back(a > 0 && ctx.g > 0 ? s.t * std::sqrt(2 * ctx.g / a) : kNaN);
+  // The front is the water's edge: the particle centre plus half a spacing, so the initial
+  // column reports Z = 1 exactly (as h_column reports 2a).
+  x_front += 0.5 * ctx.dx;
   row.push_back(any_front ? x_front : kNaN);
   row.push_back(a > 0 && any_front ? x_front / a : kNaN);
   row.push_back(h_column);

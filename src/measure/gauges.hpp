@@ -8,7 +8,8 @@
 //   T         dimensionless time t * sqrt(2 g / a) [-]; NaN if a == 0 or g == 0
 //   x_front   surge front: the largest x of a fluid particle's centre among fluid particles with
 //             at least front_min_neighbours fluid neighbours within 2h (so lone droplets and
-//             splashes ahead of the front do not count) [m]; NaN if none qualifies
+//             splashes ahead of the front do not count), plus 0.5 dx (the water's edge, so the
+//             initial column reports Z = 1) [m]; NaN if none qualifies
 //   Z         x_front / a [-]; NaN if a == 0
 //   h_column  residual column height at the back wall: the largest vertical coordinate of a
 //             particle centre among the same non-stray fluid particles whose x lies in

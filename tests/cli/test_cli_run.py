@@ -57,7 +57,8 @@ def test_frame_reads_back_in_vtk():
     assert len(rows) == 9
     assert float(rows[-1]["t"]) == 0.04
     x_front = float(rows[-1]["x_front"])
-    assert last["arrays"]["Points"]["max"][0] >= x_front - 1e-12
+    half_dx = 0.5 * 0.05715 / 32  # x_front is a particle centre plus half a spacing
+    assert last["arrays"]["Points"]["max"][0] >= x_front - half_dx - 1e-12
     assert last["arrays"]["type"]["max"][0] == 1 and last["arrays"]["type"]["min"][0] == 0
     dens = last["arrays"]["density"]
     # free-surface particles have a kernel deficit (summation density), the bulk sits near rho0

@@ -87,8 +87,8 @@ TEST(MeasureGauges, FullColumn2D) {
   ASSERT_EQ(r.size(), gridsph::gauge_columns(g, 2).size());
   EXPECT_EQ(col(r, g, 2, "t"), 0.5);
   EXPECT_NEAR(col(r, g, 2, "T"), 0.5 * std::sqrt(2 * kG / kA), 1e-12);
-  EXPECT_NEAR(col(r, g, 2, "x_front"), kA - 0.5 * kDx, 1e-12);  // the last particle centre
-  EXPECT_NEAR(col(r, g, 2, "Z"), (kA - 0.5 * kDx) / kA, 1e-12);
+  EXPECT_NEAR(col(r, g, 2, "x_front"), kA, 1e-12);  // the last particle centre + dx/2
+  EXPECT_NEAR(col(r, g, 2, "Z"), 1.0, 1e-12);
   EXPECT_NEAR(col(r, g, 2, "h_column"), 2 * kA, 1e-12);
   EXPECT_NEAR(col(r, g, 2, "H"), 1.0, 1e-12);
   EXPECT_EQ(col(r, g, 2, "E_kin"), 0.0);
@@ -212,7 +212,7 @@ TEST(MeasureGauges, Column3D) {
   g.probes = {{"mid", {0.02, 0.02, 0.04}}};
   const auto r = gridsph::measure_gauges(s, g, context(3));
   ASSERT_EQ(r.size(), gridsph::gauge_columns(g, 3).size());
-  EXPECT_NEAR(col(r, g, 3, "x_front"), 0.05 - 0.5 * kDx, 1e-12);
+  EXPECT_NEAR(col(r, g, 3, "x_front"), 0.05, 1e-12);
   EXPECT_NEAR(col(r, g, 3, "h_column"), 0.1, 1e-12);
   EXPECT_NEAR(col(r, g, 3, "H"), 1.0, 1e-12);
   EXPECT_NEAR(col(r, g, 3, "x_com"), 0.025, 1e-12);
@@ -273,7 +273,7 @@ TEST(MeasureGauges, HashMatchesBruteForce) {
       num += k.w(r2) / s.rho[i] * s.p[i];
       den += k.w(r2) / s.rho[i];
     }
-    EXPECT_EQ(col(r, g, dim, "x_front"), front) << dim;
+    EXPECT_EQ(col(r, g, dim, "x_front"), front + 0.5 * kDx) << dim;
     ASSERT_GT(den, 0);
     EXPECT_NEAR(col(r, g, dim, "p_q"), num / den, 1e-9 * std::abs(num / den) + 1e-9) << dim;
   }
