@@ -43,7 +43,7 @@ for K in $FACTORS; do
   X=$("$PY" -c "print(repr(float('$K') * $A))")
   ORIGIN=$("$PY" -c "print('[' + ','.join(['$X'] * $DIM) + ']')")
   DIR="$OUT/origin_$K"
-  ARGS=(compare "$CASE" --modes "$MODES" --out "$DIR" --overwrite --quiet --set "case.origin=$ORIGIN")
+  ARGS=(compare "$CASE" --modes "$MODES" --out "$DIR" --overwrite --quiet --no-plots --set "case.origin=$ORIGIN")
   if [ "$K" != 0 ]; then
     if [ ! -f "$REF/gauges.csv" ]; then
       echo "origin_sweep: no untranslated reference $REF/gauges.csv (the first factor must be 0)" | tee -a "$LOG" >&2

@@ -23,7 +23,7 @@ struct CompareArgs {
   std::vector<std::string> sets;
   int threads = -1, repeat = 1;
   double t_end = 0;
-  bool plots = false, overwrite = false, quiet = false;
+  bool plots = true, overwrite = false, quiet = false;
 };
 
 std::string shell_quote(const std::string& s) {
@@ -73,12 +73,13 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--reference", args->reference,
                   "Compare against the gauges.csv of this run folder instead of this comparison's double run "
                   "(e.g. the untranslated double run of an origin sweep)");
-  cmd->add_flag("--plots", args->plots, "Make the figures with scripts/plot_compare.py (/usr/bin/python3)");
+  auto* plots_flag = cmd->add_flag("--plots,!--no-plots", args->plots,
+                                   "Make the figures with scripts/plot_compare.py (/usr/bin/python3; the default)");
   cmd->add_option("--validation", args->validation, "Folder of the Martin & Moyce CSVs for the plots");
   cmd->add_option("--plot-time", args->plot_time, "Time of the particle-distribution figure (default: last frame)");
   cmd->add_flag("--overwrite", args->overwrite, "Replace an existing compare folder");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress lines");
-  cmd->callback([args] {
+  cmd->callback([args, plots_flag] {
     std::vector<std::string> sets = args->sets;
     if (!args->backend.empty()) sets.push_back("run.backend=\"" + args->backend + "\"");
     if (args->threads >= 0) sets.push_back(fmt::format("run.threads={}", args->threads));
@@ -107,15 +108,17 @@ void add_compare_command(CLI::App& app) {
       fmt::print(stderr, "gridsph compare: wrote {0}/compare.csv and {0}/report.md\n", opt.out_dir);
     }
     if (r.exit_code == kExitInterrupted || !args->plots) return;
+    const bool explicit_plots = plots_flag->count() > 0 && args->plots;
 
     std::vector<std::string> tried;
     const std::string script = find_plot_script(tried);
     if (script.empty()) {
       std::string where;
       for (const auto& t : tried) where += "\n  " + t;
-      fmt::print(stderr, "gridsph compare: --plots: scripts/plot_compare.py not found; looked for:{}\n"
+      fmt::print(stderr, "gridsph compare: no figures: scripts/plot_compare.py not found; looked for:{}\n"
                          "  (set GRIDSPH_SCRIPTS_DIR, or run from the source tree)\n", where);
-      if (g_exit_code == 0) g_exit_code = 1;
+      // Asked for explicitly, a missing script is a failure; by default only a warning.
+      if (explicit_plots && g_exit_code == 0) g_exit_code = 1;
       return;
     }
     std::string command = "/usr/bin/python3 " + shell_quote(script) + " " + shell_quote(opt.out_dir);
