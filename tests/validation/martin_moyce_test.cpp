@@ -5,8 +5,8 @@
 // band is Z_sim - Z_exp in [-0.05, +0.35] for 0.8 <= T <= 3, and |H_sim - H_exp| <= 0.05.
 // Resolution dx = a/48 (the shipped dam_break_2d case refined, 4608 fluid particles) with
 // the validation viscosity alpha = 0.1, beta = 0 and free-slip walls, as in
-// cases/dam_break_2d_fine.toml; the paper's alpha = beta = 1 is far more dissipative at this
-// resolution, slows the front and holds the column up (see docs/results.md).
+// cases/dam_break_2d_fine.toml. The default case (the paper's alpha = beta = 1, a/32) is compared
+// with the experiment in docs/results.md (resolution sweep).
 #include <gtest/gtest.h>
 
 #include <cmath>
