@@ -34,15 +34,7 @@ class CpuSolver final : public Solver {
     threads_ = s.threads > 0 ? s.threads : omp_get_max_threads();
     hp_.init(s, g_);
     ncells_ = int(g_.cell_count());
-    // Boundary particles never move: bin and sort them once.
-    bin(hp_.boundary_view().x, hp_.boundary_view().cell, int(hp_.nb()), hp_.blin, "boundary");
-    sorter_.sort(hp_.blin.data(), int(hp_.nb()), ncells_, threads_, bstart_, perm_);
-    for (int d = 0; d < D; ++d) {
-      apply_permutation(hp_.bx[d], scratch_c_, perm_, threads_);
-      if (P::cell_relative) apply_permutation(hp_.bcell[d], scratch_i_, perm_, threads_);
-    }
-    apply_permutation(hp_.blin, scratch_i_, perm_, threads_);
-    apply_permutation(hp_.bid, scratch_u_, perm_, threads_);
+    hp_.sort_boundary(g_, bstart_);  // boundary particles never move: sorted once
   }
 
   std::string backend() const override { return "cpu"; }
@@ -122,34 +114,31 @@ class CpuSolver final : public Solver {
   }
 
  private:
-  // Linear cell of every particle; a particle outside the domain stops the run.
-  template <class XS, class CS>
-  void bin(const XS& x, const CS& cell, int n, std::vector<int32_t>& lin, const char* what) {
-    lin.resize(n);
+  // Linear cell of every fluid particle; a particle outside the domain stops the run.
+  void bin_fluid() {
+    auto f = hp_.fluid_view();
+    const int n = f.n;
     int outside = -1;
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : outside)
     for (int i = 0; i < n; ++i) {
-      const auto c = P::cell_of(P::template load<D>(x, cell, i), g_);
+      const auto c = P::cell_of(P::template load<D>(f.x, f.cell, i), g_);
       if (g_.inside(c)) {
-        lin[i] = g_.linear(c);
+        f.lin[i] = g_.linear(c);
       } else {
-        lin[i] = 0;
+        f.lin[i] = 0;
         outside = std::max(outside, i);
       }
     }
     if (outside >= 0) {
-      const auto xd = P::to_double(P::template load<D>(x, cell, outside), g_);
-      std::string where;
-      for (int d = 0; d < D; ++d) where += fmt::format("{}{:.6g}", d ? ", " : "", xd[d]);
-      const uint32_t pid = std::string(what) == "fluid" ? hp_.id[outside] : hp_.bid[outside];
-      throw SolverError(fmt::format("{} particle {} left the domain at ({})", what, pid, where));
+      const auto xd = P::to_double(P::template load<D>(f.x, f.cell, outside), g_);
+      throw SolverError(fmt::format("fluid particle {} left the domain at ({})", hp_.id[outside],
+                                    format_position<D>(xd)));
     }
   }
 
   void sort_fluid() {
-    auto f = hp_.fluid_view();
-    bin(f.x, f.cell, f.n, hp_.lin, "fluid");
-    sorter_.sort(hp_.lin.data(), f.n, ncells_, threads_, fstart_, perm_);
+    bin_fluid();
+    sorter_.sort(hp_.lin.data(), int(hp_.nf()), ncells_, threads_, fstart_, perm_);
     for (int d = 0; d < D; ++d) {
       apply_permutation(hp_.x[d], scratch_c_, perm_, threads_);
       if (P::cell_relative) apply_permutation(hp_.cell[d], scratch_i_, perm_, threads_);

@@ -288,7 +288,7 @@ class CudaSolver final : public Solver {
     ncells_ = int(g_.cell_count());
     sort_bits_ = 1;
     while (sort_bits_ < 31 && (int64_t(1) << sort_bits_) < int64_t(ncells_)) ++sort_bits_;
-    sort_boundary_on_host();
+    hp_.sort_boundary(g_, bstart_host_);  // boundary particles never move: sorted once, as on the CPU
 
     rt_.create();
     stream_ = rt_.stream;
@@ -452,50 +452,6 @@ class CudaSolver final : public Solver {
 
   // Boundary particles never move: bin and sort them once, on the host, exactly as the CPU
   // backend does (a stable counting sort gives the same unique order as its CellSorter).
-  void sort_boundary_on_host() {
-    const size_t m = hp_.nb();
-    auto bv = hp_.boundary_view();
-    hp_.blin.resize(m);
-    int outside = -1;
-    for (size_t i = 0; i < m; ++i) {
-      const auto c = P::cell_of(P::template load<D>(bv.x, bv.cell, int(i)), g_);
-      if (g_.inside(c)) {
-        hp_.blin[i] = g_.linear(c);
-      } else {
-        hp_.blin[i] = 0;
-        outside = int(i);
-      }
-    }
-    if (outside >= 0) {
-      const auto xd = P::to_double(P::template load<D>(bv.x, bv.cell, outside), g_);
-      throw SolverError(fmt::format("boundary particle {} left the domain at ({})", hp_.bid[outside],
-                                    format_position(xd)));
-    }
-    bstart_host_.assign(size_t(ncells_) + 1, 0);
-    for (size_t i = 0; i < m; ++i) ++bstart_host_[size_t(hp_.blin[i]) + 1];
-    for (int c = 0; c < ncells_; ++c) bstart_host_[size_t(c) + 1] += bstart_host_[size_t(c)];
-    std::vector<int32_t> cursor(bstart_host_.begin(), bstart_host_.end() - 1), perm(m);
-    for (size_t i = 0; i < m; ++i) perm[size_t(cursor[size_t(hp_.blin[i])]++)] = int32_t(i);
-    auto permute = [&](auto& vec) {
-      if (vec.empty()) return;
-      std::remove_reference_t<decltype(vec)> out(vec.size());
-      for (size_t k = 0; k < m; ++k) out[k] = vec[size_t(perm[k])];
-      vec.swap(out);
-    };
-    for (int d = 0; d < D; ++d) {
-      permute(hp_.bx[d]);
-      if (P::cell_relative) permute(hp_.bcell[d]);
-    }
-    permute(hp_.blin);
-    permute(hp_.bid);
-  }
-
-  static std::string format_position(const Vec<D, double>& xd) {
-    std::string where;
-    for (int d = 0; d < D; ++d) where += fmt::format("{}{:.6g}", d ? ", " : "", xd[d]);
-    return where;
-  }
-
   void sort_fluid() {
     const int n = f_.n;
     const auto f = f_.view();
@@ -540,7 +496,7 @@ class CudaSolver final : public Solver {
     const auto pos = P::template load<D>(xs, cs, 0);
     const uint32_t pid = fetch_one(f_.id.data() + i, stream_);
     throw SolverError(fmt::format("fluid particle {} left the domain at ({})", pid,
-                                  format_position(P::to_double(pos, g_))));
+                                  format_position<D>(P::to_double(pos, g_))));
   }
 
   [[noreturn]] void report_non_finite() {

@@ -8,12 +8,16 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/grid_frame.hpp"
 #include "core/particle_view.hpp"
 #include "core/precision.hpp"
+#include <fmt/format.h>
+
 #include "sim/snapshot.hpp"
+#include "sim/solver.hpp"
 #include "sim/solver_setup.hpp"
 
 namespace gridsph {
@@ -28,6 +32,14 @@ GridFrame<D> make_frame(const SolverSetup& s) {
   g.cell_size = s.cell_size;
   g.inv_cell_size = 1.0 / s.cell_size;
   return g;
+}
+
+// "x, y, z" of a position, for messages.
+template <int D>
+std::string format_position(const Vec<D, double>& xd) {
+  std::string where;
+  for (int d = 0; d < D; ++d) where += fmt::format("{}{:.6g}", d ? ", " : "", xd[d]);
+  return where;
 }
 
 template <class P, int D>
@@ -161,6 +173,41 @@ struct HostParticles {
       out.id[k] = uint32_t(k);
       out.type[k] = 1;
     }
+  }
+
+  // Bins the fixed boundary particles and sorts them by cell, once per run, for every backend:
+  // a stable counting sort, so the order is the unique stable one. Fills start (cell_count + 1
+  // entries: cell c holds [start[c], start[c + 1])). A particle outside the domain throws.
+  void sort_boundary(const GridFrame<D>& g, std::vector<int32_t>& start) {
+    const size_t m = nb();
+    const size_t ncells = size_t(g.cell_count());
+    auto bv = boundary_view();
+    blin.resize(m);
+    for (size_t i = 0; i < m; ++i) {
+      const auto pos = P::template load<D>(bv.x, bv.cell, int(i));
+      const auto c = P::cell_of(pos, g);
+      if (!g.inside(c))
+        throw SolverError(fmt::format("boundary particle {} left the domain at ({})", bid[i],
+                                      format_position<D>(P::to_double(pos, g))));
+      blin[i] = g.linear(c);
+    }
+    start.assign(ncells + 1, 0);
+    for (size_t i = 0; i < m; ++i) ++start[size_t(blin[i]) + 1];
+    for (size_t c = 0; c < ncells; ++c) start[c + 1] += start[c];
+    std::vector<int32_t> cursor(start.begin(), start.end() - 1), perm(m);
+    for (size_t i = 0; i < m; ++i) perm[size_t(cursor[size_t(blin[i])]++)] = int32_t(i);
+    auto permute = [&](auto& vec) {
+      if (vec.empty()) return;
+      std::remove_reference_t<decltype(vec)> out(vec.size());
+      for (size_t k = 0; k < m; ++k) out[k] = vec[size_t(perm[k])];
+      vec.swap(out);
+    };
+    for (int d = 0; d < D; ++d) {
+      permute(bx[d]);
+      permute(bcell[d]);
+    }
+    permute(blin);
+    permute(bid);
   }
 
   // ---- exact state -------------------------------------------------------------------------
