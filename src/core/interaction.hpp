@@ -117,10 +117,10 @@ GRIDSPH_HD ForceResult<Real, D> finish_force(const Constants<Real, D>& k, Vec<D,
 // than r0. Walls are free-slip by default: the artificial viscosity acts against wall particles
 // only with physics.wall_viscosity (it then slows the drainage along the walls noticeably at
 // coarse resolution, see docs/physics.md).
-// The per-pair physics lives in fluid_pair / wall_pair so that any other loop driver (a neighbour
-// buffer, a cell-pair loop) uses exactly the same formulas. On the CPU, a branch on r < 2h beats
-// both a vectorised masked loop (the rows are only ~3 cells long) and a two-stage compacted
-// neighbour buffer (measured 8 % slower), see docs/performance.md.
+// The per-pair physics lives in fluid_pair / wall_pair so that any other loop driver uses exactly
+// the same formulas: the CPU runs them in SIMD chunks of whole rows (src/cpu/row_sums.hpp), the
+// GPU and the CPU's general-gamma path run this loop, one candidate at a time behind a branch on
+// r < 2h.
 template <class P, int D>
 GRIDSPH_HD ForceResult<typename P::Real, D> force_of(int i, const FluidView<P, D>& f, CellTable fc,
                                                       const BoundaryView<P, D>& b, CellTable bc,

@@ -9,6 +9,8 @@
 //   cell_of          - the search cell of a position
 //   advance          - the position update x += dt v, re-basing cell and offset where needed
 //   to_double / from_double - absolute position in double, for input, output and gauges
+// and one tuning figure, cpu_lanes: how many candidates the CPU's row loops evaluate per SIMD
+// chunk (src/cpu/row_sums.hpp; measured per mode, docs/performance.md).
 // Physics code is written once against this interface (interaction.hpp, integrate.hpp).
 #include <cstdint>
 
@@ -158,18 +160,22 @@ struct CellRelativePolicy {
 
 struct DoublePolicy : AbsolutePolicy<double, double, double> {
   static constexpr const char* name = "double";
+  static constexpr int cpu_lanes = 8;
 };
 struct SinglePolicy : AbsolutePolicy<float, float, float> {
   static constexpr const char* name = "single";
+  static constexpr int cpu_lanes = 8;
 };
 // The paper's method: cell + float offset, pair vector in double, velocity in double, rest float.
 struct GridPolicy : CellRelativePolicy<double, double> {
   static constexpr const char* name = "grid";
+  static constexpr int cpu_lanes = 16;
 };
 // Beyond the paper: the same cell + float offset storage and double velocity, but the pair vector
 // in float too, so the inner loop has no double arithmetic at all (for GPUs with slow FP64).
 struct GridFloatPolicy : CellRelativePolicy<float, double> {
   static constexpr const char* name = "gridf";
+  static constexpr int cpu_lanes = 8;
 };
 
 // One list of every policy: explicit instantiations and the run-time switch expand it, so adding a

@@ -12,6 +12,7 @@
 #include "core/integrate.hpp"
 #include "core/interaction.hpp"
 #include "cpu/cell_sort.hpp"
+#include "cpu/row_sums.hpp"
 #include "sim/host_particles.hpp"
 
 namespace gridsph {
@@ -55,7 +56,7 @@ class CpuSolver final : public Solver {
     const int n = f.n;
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (int i = 0; i < n; ++i) {
-      const Real rho = density_of<P, D>(i, f, fc, b, bc, g_, k_);
+      const Real rho = cpu::density_rows<P, D>(i, f, fc, b, bc, g_, k_);
       f.rho[i] = rho;
       f.p[i] = k_.eos.pressure(rho);
     }
@@ -73,7 +74,7 @@ class CpuSolver final : public Solver {
     int bad = 0;
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(min : dt_min) reduction(+ : bad)
     for (int i = 0; i < n; ++i) {
-      const auto r = force_of<P, D>(i, f, fc, b, bc, g_, k_);
+      const auto r = cpu::force_rows<P, D>(i, f, fc, b, bc, g_, k_);
       bool ok = std::isfinite(double(r.dt)) && std::isfinite(double(f.rho[i]));
       for (int d = 0; d < D; ++d) {
         f.a[d][i] = r.a[d];

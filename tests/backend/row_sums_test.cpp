@@ -1,0 +1,198 @@
+// The CPU's vectorised row drivers (src/cpu/row_sums.hpp) give the same density, acceleration and
+// time-step bound as the scalar reference of core/interaction.hpp (the GPU's loop), for every
+// policy in 1D, 2D and 3D: up to the reassociation of the sums, nothing else. The particle set is
+// a jittered lattice with random velocities and densities, fluid and walls, so every branch of
+// the pair physics (approaching and receding pairs, the wall repulsion, pairs outside 2h, rows
+// that end at the arrays' end) is taken.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "core/constants.hpp"
+#include "core/interaction.hpp"
+#include "core/precision.hpp"
+#include "cpu/cell_sort.hpp"
+#include "cpu/row_sums.hpp"
+
+using namespace gridsph;
+
+namespace {
+
+template <class T>
+struct SetOf {  // one sorted particle set in a policy's storage
+  std::vector<T> x[3];
+  std::vector<int32_t> cell[3];
+  std::vector<int32_t> lin, start;
+};
+
+template <class P, int D>
+void fill(SetOf<typename P::Coord>& s, const std::vector<Vec<D, double>>& pos, const GridFrame<D>& g) {
+  const int n = int(pos.size());
+  std::vector<typename P::Coord> x[D];
+  std::vector<int32_t> cell[D], lin(n);
+  for (int d = 0; d < D; ++d) {
+    x[d].resize(n);
+    cell[d].resize(n);
+  }
+  typename P::Coord* xs[D];
+  int32_t* cs[D];
+  for (int d = 0; d < D; ++d) {
+    xs[d] = x[d].data();
+    cs[d] = cell[d].data();
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto p = P::template from_double<D>(pos[i], g);
+    P::template store<D>(xs, cs, i, p);
+    lin[i] = g.linear(P::cell_of(p, g));
+  }
+  CellSorter sorter;
+  std::vector<int32_t> perm;
+  sorter.sort(lin.data(), n, int(g.cell_count()), 1, s.start, perm);
+  s.lin.resize(n);
+  for (int d = 0; d < D; ++d) {
+    s.x[d].resize(n);
+    s.cell[d].resize(n);
+  }
+  for (int k = 0; k < n; ++k) {
+    s.lin[k] = lin[perm[k]];
+    for (int d = 0; d < D; ++d) {
+      s.x[d][k] = x[d][perm[k]];
+      s.cell[d][k] = cell[d][perm[k]];
+    }
+  }
+}
+
+template <class P, int D>
+void check_rows_match_reference(double gamma, double origin) {
+  using Real = typename P::Real;
+  using Vel = typename P::Vel;
+  const double dx = 0.01, h = 1.3 * dx;
+  GridFrame<D> g;
+  for (int d = 0; d < D; ++d) {
+    g.origin[d] = origin;
+    g.n[d] = D == 3 ? 6 : (D == 2 ? 12 : 40);
+  }
+  g.cell_size = 2 * h * (1 + kCellMargin);
+  g.inv_cell_size = 1 / g.cell_size;
+  const double len = g.n[0] * g.cell_size;
+
+  PhysicsParams pp;
+  pp.dx = dx;
+  pp.h = h;
+  pp.rho0 = 1000;
+  pp.mass = std::pow(dx, D) * pp.rho0;
+  pp.c0 = 20;
+  pp.gamma = gamma;
+  pp.B = pp.c0 * pp.c0 * pp.rho0 / gamma;
+  pp.phi = 0.1 * h;
+  pp.gravity[D - 1] = -9.81;
+  pp.wall_D = 5;
+  pp.wall_r0 = dx;
+  pp.wall_viscosity = true;
+  const auto k = Constants<Real, D>::make(pp);
+
+  // Fluid on a jittered lattice in the domain's interior, one wall layer along the lower x face.
+  std::mt19937 rng(7 + D);
+  std::uniform_real_distribution<double> jit(-0.3 * dx, 0.3 * dx), vel(-1, 1), rho(980, 1030);
+  std::vector<Vec<D, double>> fp, bp;
+  const int m = int((len - 2 * dx) / dx);
+  const int per_axis[3] = {m, D > 1 ? m : 1, D > 2 ? m : 1};
+  for (int c = 0; c < per_axis[2]; ++c)
+    for (int b = 0; b < per_axis[1]; ++b)
+      for (int a = 0; a < per_axis[0]; ++a) {
+        const int idx[3] = {a, b, c};
+        Vec<D, double> p;
+        for (int d = 0; d < D; ++d) p[d] = origin + dx * (1.5 + idx[d]) + jit(rng);
+        fp.push_back(p);
+      }
+  for (int b = 0; b < per_axis[1]; ++b)
+    for (int c = 0; c < per_axis[2]; ++c) {
+      Vec<D, double> p;
+      p[0] = origin + 0.6 * dx;
+      if (D > 1) p[1] = origin + dx * (1.5 + b);
+      if (D > 2) p[2] = origin + dx * (1.5 + c);
+      bp.push_back(p);
+    }
+  SetOf<typename P::Coord> fs, bs;
+  fill<P, D>(fs, fp, g);
+  fill<P, D>(bs, bp, g);
+
+  const int n = int(fp.size());
+  std::vector<Vel> v[D];
+  std::vector<Real> a[D], rhov(n), pv(n), dtc(n);
+  for (int d = 0; d < D; ++d) {
+    v[d].resize(n);
+    a[d].resize(n);
+    for (auto& x : v[d]) x = Vel(vel(rng));
+  }
+  for (int i = 0; i < n; ++i) {
+    rhov[i] = Real(rho(rng));
+    pv[i] = k.eos.pressure(rhov[i]);
+  }
+  std::vector<uint32_t> id(n);
+  FluidView<P, D> f;
+  f.n = n;
+  BoundaryView<P, D> bv;
+  bv.n = int(bp.size());
+  for (int d = 0; d < D; ++d) {
+    f.x[d] = fs.x[d].data();
+    f.cell[d] = fs.cell[d].data();
+    f.v[d] = v[d].data();
+    f.a[d] = a[d].data();
+    bv.x[d] = bs.x[d].data();
+    bv.cell[d] = bs.cell[d].data();
+  }
+  f.rho = rhov.data();
+  f.p = pv.data();
+  f.dtc = dtc.data();
+  f.lin = fs.lin.data();
+  f.id = id.data();
+  const CellTable fc{fs.start.data()}, bc{bs.start.data()};
+
+  const double tol = sizeof(Real) == 8 ? 1e-12 : 2e-5;
+  int walls_felt = 0;
+  for (int i = 0; i < n; ++i) {
+    const double r_ref = density_of<P, D>(i, f, fc, bv, bc, g, k);
+    const double r_row = cpu::density_rows<P, D>(i, f, fc, bv, bc, g, k);
+    ASSERT_NEAR(r_row, r_ref, tol * r_ref) << P::name << " D=" << D << " particle " << i;
+    const auto ref = force_of<P, D>(i, f, fc, bv, bc, g, k);
+    const auto row = cpu::force_rows<P, D>(i, f, fc, bv, bc, g, k);
+    double amag = 0;
+    for (int d = 0; d < D; ++d) amag += double(ref.a[d]) * double(ref.a[d]);
+    amag = std::sqrt(amag);
+    for (int d = 0; d < D; ++d)
+      ASSERT_NEAR(double(row.a[d]), double(ref.a[d]), tol * 10 * (amag + 1))
+          << P::name << " D=" << D << " gamma=" << gamma << " particle " << i << " axis " << d;
+    ASSERT_NEAR(double(row.dt), double(ref.dt), tol * 10 * double(ref.dt));
+    if (std::fabs(double(ref.a[0])) > 50) ++walls_felt;
+  }
+  EXPECT_GT(walls_felt, 0) << "the wall layer never pushed: the test would not cover wall_pair";
+}
+
+template <class P>
+void all_dims(double gamma, double origin) {
+  check_rows_match_reference<P, 1>(gamma, origin);
+  check_rows_match_reference<P, 2>(gamma, origin);
+  check_rows_match_reference<P, 3>(gamma, origin);
+}
+
+}  // namespace
+
+TEST(RowSums, MatchScalarReference) {
+#define GRIDSPH_ROWS_CASE(P) all_dims<P>(7.0, 0.0);
+  GRIDSPH_FOR_EACH_POLICY(GRIDSPH_ROWS_CASE)
+#undef GRIDSPH_ROWS_CASE
+}
+
+TEST(RowSums, MatchScalarReferenceFarFromOrigin) {
+  all_dims<DoublePolicy>(7.0, 1e3);
+  all_dims<GridPolicy>(7.0, 1e4);
+  all_dims<GridFloatPolicy>(7.0, 1e4);
+}
+
+TEST(RowSums, GeneralGammaTakesTheScalarPath) {
+  all_dims<SinglePolicy>(5.0, 0.0);
+  all_dims<GridPolicy>(5.0, 0.0);
+}
