@@ -39,6 +39,14 @@ GRIDSPH_HD typename P::Real density_of(int i, const FluidView<P, D>& f, CellTabl
   return k.mass * sum;
 }
 
+// What the pair sums need of a particle besides its position and velocity: p / rho^2 and the
+// sound speed, functions of its density only. The GPU evaluates them per pair; the CPU once per
+// particle after the density pass (the same expressions, so the same bits).
+template <class Real, int D>
+GRIDSPH_HD Real pressure_term(const Constants<Real, D>&, Real rho, Real p) {
+  return p / (rho * rho);
+}
+
 template <class Real, int D>
 struct ForceResult {
   Vec<D, Real> a;  // acceleration
@@ -61,7 +69,7 @@ struct ForceSubject {
     s.cell = g.unlinear(f.lin[i]);
     for (int d = 0; d < D; ++d) s.v[d] = f.v[d][i];
     s.rho = f.rho[i];
-    s.pr = f.p[i] / (s.rho * s.rho);
+    s.pr = pressure_term<Real, D>(k, s.rho, f.p[i]);
     s.c = k.eos.sound_speed(s.rho);
     return s;
   }
@@ -69,16 +77,16 @@ struct ForceSubject {
 
 // One fluid neighbour j of eq. (7) with (8)-(13): the acceleration contribution is s * r_ij, and
 // |mu_ij| enters the viscous time-step bound. Zero outside the support (grad_factor is 0 there);
-// finite with r_ij = 0 for j = i.
+// finite with r_ij = 0 for j = i. pr = p / rho^2, c = sound speed.
 template <class Real, int D>
 GRIDSPH_HD void fluid_pair(const Constants<Real, D>& k, Real rho_i, Real pr_i, Real c_i, Real r2,
-                           Real vr, Real rho_j, Real p_j, Real& s, Real& abs_mu) {
+                           Real vr, Real rho_j, Real pr_j, Real c_j, Real& s, Real& abs_mu) {
   const Real mu = k.visc.mu(vr, r2);
-  const Real cbar = Real(0.5) * (c_i + k.eos.sound_speed(rho_j));
+  const Real cbar = Real(0.5) * (c_i + c_j);
   const Real rhobar = Real(0.5) * (rho_i + rho_j);
   const Real pi_ij = k.visc.pi(vr, mu, cbar, rhobar);
   const Real fw = k.kernel.grad_factor(r2);
-  s = -k.mass * (pr_i + p_j / (rho_j * rho_j) + pi_ij) * fw;
+  s = -k.mass * (pr_i + pr_j + pi_ij) * fw;
   abs_mu = r2 < k.kernel.support2 ? (mu < Real(0) ? -mu : mu) : Real(0);
 }
 
@@ -140,7 +148,9 @@ GRIDSPH_HD ForceResult<typename P::Real, D> force_of(int i, const FluidView<P, D
       Real vr = Real(0);
       for (int d = 0; d < D; ++d) vr += Real(me.v[d] - f.v[d][j]) * rij[d];
       Real s, amu;
-      fluid_pair<Real, D>(k, me.rho, me.pr, me.c, r2, vr, f.rho[j], f.p[j], s, amu);
+      const Real rho_j = f.rho[j];
+      fluid_pair<Real, D>(k, me.rho, me.pr, me.c, r2, vr, rho_j, pressure_term<Real, D>(k, rho_j, f.p[j]),
+                          k.eos.sound_speed(rho_j), s, amu);
       for (int d = 0; d < D; ++d) acc[d] += s * rij[d];
       max_mu = gmax(max_mu, amu);
     }

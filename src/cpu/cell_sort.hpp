@@ -3,6 +3,9 @@
 // thread histograms a fixed contiguous chunk, offsets are scanned cell-major / chunk-minor, and
 // each thread scatters its chunk in order. The resulting order is the unique stable order, so it
 // is the same for any thread count.
+#include <omp.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -13,21 +16,61 @@ class CellSorter {
   // keys[i] in [0, ncells). Fills start (ncells + 1 entries) and perm (new position k holds old
   // particle perm[k]).
   void sort(const int32_t* keys, int n, int ncells, int threads, std::vector<int32_t>& start,
-            std::vector<int32_t>& perm);
+            std::vector<int32_t>& perm) {
+    sort_keyed([keys](int i) { return keys[i]; }, nullptr, n, ncells, threads, start, perm);
+  }
+
+  // The same, with the keys computed by key(i) inside the histogram pass (one pass over the
+  // particles and one barrier fewer) and stored to keys_out when it is not null. A key outside
+  // [0, ncells) is not sorted: the call returns the largest such i, or -1 when there is none
+  // (start and perm are then complete).
+  template <class KeyFn>
+  int sort_keyed(KeyFn&& key, int32_t* keys_out, int n, int ncells, int threads,
+                 std::vector<int32_t>& start, std::vector<int32_t>& perm) {
+    // Chunking depends on the thread count, the result does not (stable order is unique).
+    const int chunks = std::max(1, std::min(threads, n / 4096 + 1));
+    hist_.assign(size_t(chunks) * size_t(ncells), 0);
+    start.assign(size_t(ncells) + 1, 0);
+    perm.resize(size_t(n));
+    keys_.resize(size_t(n));
+    int32_t* const k = keys_out ? keys_out : keys_.data();
+    auto chunk_begin = [&](int c) { return int(int64_t(n) * c / chunks); };
+    int bad = -1;
+
+#pragma omp parallel for schedule(static, 1) num_threads(chunks) reduction(max : bad)
+    for (int c = 0; c < chunks; ++c) {
+      int32_t* h = hist_.data() + size_t(c) * ncells;
+      for (int i = chunk_begin(c); i < chunk_begin(c + 1); ++i) {
+        const int32_t ki = key(i);
+        k[i] = ki;
+        if (ki >= 0 && ki < ncells) ++h[ki];
+        else bad = std::max(bad, i);
+      }
+    }
+    if (bad >= 0) return bad;
+    // Exclusive scan, cell-major then chunk: hist becomes each chunk's write cursor per cell.
+    int32_t run = 0;
+    for (int cell = 0; cell < ncells; ++cell) {
+      start[cell] = run;
+      for (int c = 0; c < chunks; ++c) {
+        int32_t& h = hist_[size_t(c) * ncells + cell];
+        const int32_t cnt = h;
+        h = run;
+        run += cnt;
+      }
+    }
+    start[ncells] = run;
+#pragma omp parallel for schedule(static, 1) num_threads(chunks)
+    for (int c = 0; c < chunks; ++c) {
+      int32_t* h = hist_.data() + size_t(c) * ncells;
+      for (int i = chunk_begin(c); i < chunk_begin(c + 1); ++i) perm[h[k[i]]++] = i;
+    }
+    return -1;
+  }
 
  private:
   std::vector<int32_t> hist_;  // chunks x ncells
+  std::vector<int32_t> keys_;  // the keys, when the caller keeps none
 };
-
-// out[k] = in[perm[k]] for every k, then swap in and out.
-template <class T>
-void apply_permutation(std::vector<T>& data, std::vector<T>& scratch, const std::vector<int32_t>& perm,
-                       int threads) {
-  const int n = int(perm.size());
-  scratch.resize(data.size());
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int k = 0; k < n; ++k) scratch[k] = data[perm[k]];
-  data.swap(scratch);
-}
 
 }  // namespace gridsph

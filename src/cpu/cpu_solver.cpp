@@ -49,32 +49,36 @@ class CpuSolver final : public Solver {
     sort_fluid();
     times_.search += seconds_since(t0);
 
+    // Density, EOS and the first half kick in one pass: the kick of particle i touches only v_i,
+    // which the density pass does not read, so fusing them saves a pass and a barrier.
     t0 = Clock::now();
     const auto f = hp_.fluid_view();
     const auto b = hp_.boundary_view();
     const CellTable fc{fstart_.data()}, bc{bstart_.data()};
     const int n = f.n;
+    pr_.resize(size_t(n));
+    c_.resize(size_t(n));
+    Real* const pr = pr_.data();
+    Real* const c = c_.data();
+    const double half_dt = dt_prev > 0 ? 0.5 * dt_prev : 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (int i = 0; i < n; ++i) {
       const Real rho = cpu::density_rows<P, D>(i, f, fc, b, bc, g_, k_);
+      const Real p = k_.eos.pressure(rho);
       f.rho[i] = rho;
-      f.p[i] = k_.eos.pressure(rho);
+      f.p[i] = p;
+      pr[i] = pressure_term<Real, D>(k_, rho, p);
+      c[i] = k_.eos.sound_speed(rho);
+      if (half_dt > 0) kick<P, D>(i, f, half_dt);
     }
     times_.density += seconds_since(t0);
-
-    t0 = Clock::now();
-    if (dt_prev > 0) {
-#pragma omp parallel for schedule(static) num_threads(threads_)
-      for (int i = 0; i < n; ++i) kick<P, D>(i, f, 0.5 * dt_prev);
-    }
-    times_.integrate += seconds_since(t0);
 
     t0 = Clock::now();
     double dt_min = 1e300;
     int bad = 0;
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(min : dt_min) reduction(+ : bad)
     for (int i = 0; i < n; ++i) {
-      const auto r = cpu::force_rows<P, D>(i, f, fc, b, bc, g_, k_);
+      const auto r = cpu::force_rows<P, D>(i, f, pr, c, fc, b, bc, g_, k_);
       bool ok = std::isfinite(double(r.dt)) && std::isfinite(double(f.rho[i]));
       for (int d = 0; d < D; ++d) {
         f.a[d][i] = r.a[d];
@@ -108,46 +112,62 @@ class CpuSolver final : public Solver {
   PhaseTimes times() const override { return times_; }
   void reset_times() override { times_ = PhaseTimes{}; }
   double bytes_per_particle() const override {
-    // Storage plus the reorder scratch (one array of the widest fluid field at a time).
-    const double scratch = double(sizeof(double) + sizeof(int32_t)) * double(hp_.nf()) /
+    // Storage plus the shadow arrays of the reorder, the sort's permutation and keys, and the
+    // per-step p / rho^2 and sound speed.
+    const double shadow = D * (sizeof(Coord) + (P::cell_relative ? 4 : 0) + sizeof(Vel) + sizeof(Real)) + 4 + 4;
+    const double scratch = (shadow + 4 + 4 + 2 * sizeof(Real)) * double(hp_.nf()) /
                            double(hp_.nf() + hp_.nb());
     return hp_.bytes_per_particle(size_t(ncells_)) + scratch;
   }
 
  private:
-  // Linear cell of every fluid particle; a particle outside the domain stops the run.
-  void bin_fluid() {
+  // Bins the fluid particles (the key pass of the sort: a particle outside the domain stops the
+  // run) and reorders every moving array by cell in one gather pass into the shadow arrays, which
+  // then swap places with the live ones: three parallel passes per step, whatever the field count.
+  void sort_fluid() {
     auto f = hp_.fluid_view();
-    const int n = f.n;
-    int outside = -1;
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : outside)
-    for (int i = 0; i < n; ++i) {
-      const auto c = P::cell_of(P::template load<D>(f.x, f.cell, i), g_);
-      if (g_.inside(c)) {
-        f.lin[i] = g_.linear(c);
-      } else {
-        f.lin[i] = 0;
-        outside = std::max(outside, i);
-      }
-    }
+    const GridFrame<D> g = g_;
+    const int outside = sorter_.sort_keyed(
+        [f, g](int i) {
+          const auto c = P::cell_of(P::template load<D>(f.x, f.cell, i), g);
+          return g.inside(c) ? g.linear(c) : int32_t(-1);
+        },
+        f.lin, f.n, ncells_, threads_, fstart_, perm_);
     if (outside >= 0) {
       const auto xd = P::to_double(P::template load<D>(f.x, f.cell, outside), g_);
       throw SolverError(fmt::format("fluid particle {} left the domain at ({})", hp_.id[outside],
                                     format_position<D>(xd)));
     }
-  }
-
-  void sort_fluid() {
-    bin_fluid();
-    sorter_.sort(hp_.lin.data(), int(hp_.nf()), ncells_, threads_, fstart_, perm_);
+    const int n = f.n;
     for (int d = 0; d < D; ++d) {
-      apply_permutation(hp_.x[d], scratch_c_, perm_, threads_);
-      if (P::cell_relative) apply_permutation(hp_.cell[d], scratch_i_, perm_, threads_);
-      apply_permutation(hp_.v[d], scratch_v_, perm_, threads_);
-      apply_permutation(hp_.a[d], scratch_r_, perm_, threads_);
+      sx_[d].resize(size_t(n));
+      if (P::cell_relative) scell_[d].resize(size_t(n));
+      sv_[d].resize(size_t(n));
+      sa_[d].resize(size_t(n));
     }
-    apply_permutation(hp_.lin, scratch_i_, perm_, threads_);
-    apply_permutation(hp_.id, scratch_u_, perm_, threads_);
+    slin_.resize(size_t(n));
+    sid_.resize(size_t(n));
+    const int32_t* const perm = perm_.data();
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int k = 0; k < n; ++k) {
+      const int32_t i = perm[k];
+      for (int d = 0; d < D; ++d) {
+        sx_[d][k] = f.x[d][i];
+        if (P::cell_relative) scell_[d][k] = f.cell[d][i];
+        sv_[d][k] = f.v[d][i];
+        sa_[d][k] = f.a[d][i];
+      }
+      slin_[k] = f.lin[i];
+      sid_[k] = f.id[i];
+    }
+    for (int d = 0; d < D; ++d) {
+      hp_.x[d].swap(sx_[d]);
+      if (P::cell_relative) hp_.cell[d].swap(scell_[d]);
+      hp_.v[d].swap(sv_[d]);
+      hp_.a[d].swap(sa_[d]);
+    }
+    hp_.lin.swap(slin_);
+    hp_.id.swap(sid_);
     // rho, p, dtc are recomputed from positions every step: no need to carry them along.
   }
 
@@ -170,11 +190,14 @@ class CpuSolver final : public Solver {
   HostParticles<P, D> hp_;
   CellSorter sorter_;
   std::vector<int32_t> fstart_, bstart_, perm_;
-  std::vector<Coord> scratch_c_;
-  std::vector<int32_t> scratch_i_;
-  std::vector<Vel> scratch_v_;
-  std::vector<Real> scratch_r_;
-  std::vector<uint32_t> scratch_u_;
+  // Shadow copies of the moving fluid arrays: the reorder gathers into them, then they swap.
+  std::vector<Coord> sx_[D];
+  std::vector<int32_t> scell_[D];
+  std::vector<Vel> sv_[D];
+  std::vector<Real> sa_[D];
+  std::vector<int32_t> slin_;
+  std::vector<uint32_t> sid_;
+  std::vector<Real> pr_, c_;  // p / rho^2 and sound speed of each fluid particle, this step
   PhaseTimes times_;
 };
 

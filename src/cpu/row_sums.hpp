@@ -76,20 +76,20 @@ inline typename P::Real density_rows(int i, const FluidView<P, D>& f, CellTable 
 
 
 // Momentum equation (7) with (8)-(13), boundary repulsion and gravity, as force_of in
-// interaction.hpp: the same ForceSubject, fluid_pair, wall_pair and finish_force. Only for
-// gamma = 7 (the EOS's multiply-only sound speed): a general gamma needs powf per pair, which the
-// compiler cannot vectorise, and force_rows below sends such runs to the scalar force_of.
+// interaction.hpp: the same ForceSubject, fluid_pair, wall_pair and finish_force. pr and c hold
+// every fluid particle's p / rho^2 and sound speed (pressure_term, eos.sound_speed), evaluated
+// once per particle instead of once per pair; that also keeps a general gamma's pow out of the
+// vector loop.
 template <class P, int D>
-inline ForceResult<typename P::Real, D> force_rows_gamma7(int i, const FluidView<P, D>& f,
-                                                          CellTable fc, const BoundaryView<P, D>& b,
-                                                          CellTable bc, const GridFrame<D>& g,
-                                                          const Constants<typename P::Real, D>& kref) {
+inline ForceResult<typename P::Real, D> force_rows(int i, const FluidView<P, D>& f,
+                                                   const typename P::Real* pr,
+                                                   const typename P::Real* c, CellTable fc,
+                                                   const BoundaryView<P, D>& b, CellTable bc,
+                                                   const GridFrame<D>& g,
+                                                   const Constants<typename P::Real, D>& kref) {
   using Real = typename P::Real;
   constexpr int W = P::cpu_lanes;
-  // A local copy with gamma7 known at compile time: the EOS's pow branch folds away, and every
-  // constant is a loop invariant the vectoriser can broadcast.
-  Constants<Real, D> k = kref;
-  k.eos.gamma7 = true;
+  const Constants<Real, D> k = kref;  // a local copy: its fields are loop invariants to the vectoriser
   const auto me = ForceSubject<P, D>::load(i, f, g, k);
   const Real far = Real(4) * k.kernel.support2;  // padding lanes: grad_factor = 0, no repulsion
   Real acc[D][W] = {};
@@ -103,7 +103,7 @@ inline ForceResult<typename P::Real, D> force_rows_gamma7(int i, const FluidView
       Real vr = Real(0);
       for (int d = 0; d < D; ++d) vr += Real(me.v[d] - f.v[d][j]) * rij[d];
       Real s, amu;
-      fluid_pair<Real, D>(k, me.rho, me.pr, me.c, r2, vr, f.rho[j], f.p[j], s, amu);
+      fluid_pair<Real, D>(k, me.rho, me.pr, me.c, r2, vr, f.rho[j], pr[j], c[j], s, amu);
       for (int d = 0; d < D; ++d) acc[d][l] += s * rij[d];
       mu[l] = gmax(mu[l], amu);
     });
@@ -124,15 +124,6 @@ inline ForceResult<typename P::Real, D> force_rows_gamma7(int i, const FluidView
   Vec<D, Real> a;
   for (int d = 0; d < D; ++d) a[d] = lane_sum<W>(acc[d]);
   return finish_force<Real, D>(k, a, me.c, lane_max<W>(mu));
-}
-
-template <class P, int D>
-inline ForceResult<typename P::Real, D> force_rows(int i, const FluidView<P, D>& f, CellTable fc,
-                                                   const BoundaryView<P, D>& b, CellTable bc,
-                                                   const GridFrame<D>& g,
-                                                   const Constants<typename P::Real, D>& k) {
-  if (k.eos.gamma7) return force_rows_gamma7<P, D>(i, f, fc, b, bc, g, k);
-  return force_of<P, D>(i, f, fc, b, bc, g, k);
 }
 
 }  // namespace gridsph::cpu

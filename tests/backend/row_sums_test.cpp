@@ -3,7 +3,7 @@
 // policy in 1D, 2D and 3D: up to the reassociation of the sums, nothing else. The particle set is
 // a jittered lattice with random velocities and densities, fluid and walls, so every branch of
 // the pair physics (approaching and receding pairs, the wall repulsion, pairs outside 2h, rows
-// that end at the arrays' end) is taken.
+// that end at the arrays' end) is taken; gamma = 5 covers the EOS's pow path.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -121,7 +121,7 @@ void check_rows_match_reference(double gamma, double origin) {
 
   const int n = int(fp.size());
   std::vector<Vel> v[D];
-  std::vector<Real> a[D], rhov(n), pv(n), dtc(n);
+  std::vector<Real> a[D], rhov(n), pv(n), dtc(n), prv(n), cv(n);
   for (int d = 0; d < D; ++d) {
     v[d].resize(n);
     a[d].resize(n);
@@ -130,6 +130,8 @@ void check_rows_match_reference(double gamma, double origin) {
   for (int i = 0; i < n; ++i) {
     rhov[i] = Real(rho(rng));
     pv[i] = k.eos.pressure(rhov[i]);
+    prv[i] = pressure_term<Real, D>(k, rhov[i], pv[i]);
+    cv[i] = k.eos.sound_speed(rhov[i]);
   }
   std::vector<uint32_t> id(n);
   FluidView<P, D> f;
@@ -158,7 +160,7 @@ void check_rows_match_reference(double gamma, double origin) {
     const double r_row = cpu::density_rows<P, D>(i, f, fc, bv, bc, g, k);
     ASSERT_NEAR(r_row, r_ref, tol * r_ref) << P::name << " D=" << D << " particle " << i;
     const auto ref = force_of<P, D>(i, f, fc, bv, bc, g, k);
-    const auto row = cpu::force_rows<P, D>(i, f, fc, bv, bc, g, k);
+    const auto row = cpu::force_rows<P, D>(i, f, prv.data(), cv.data(), fc, bv, bc, g, k);
     double amag = 0;
     for (int d = 0; d < D; ++d) amag += double(ref.a[d]) * double(ref.a[d]);
     amag = std::sqrt(amag);
@@ -192,7 +194,7 @@ TEST(RowSums, MatchScalarReferenceFarFromOrigin) {
   all_dims<GridFloatPolicy>(7.0, 1e4);
 }
 
-TEST(RowSums, GeneralGammaTakesTheScalarPath) {
+TEST(RowSums, MatchScalarReferenceGeneralGamma) {
   all_dims<SinglePolicy>(5.0, 0.0);
   all_dims<GridPolicy>(5.0, 0.0);
 }
