@@ -32,7 +32,7 @@ class CellSorter {
     hist_.assign(size_t(chunks) * size_t(ncells), 0);
     start.assign(size_t(ncells) + 1, 0);
     perm.resize(size_t(n));
-    keys_.resize(size_t(n));
+    if (!keys_out) keys_.resize(size_t(n));
     int32_t* const k = keys_out ? keys_out : keys_.data();
     auto chunk_begin = [&](int c) { return int(int64_t(n) * c / chunks); };
     int bad = -1;

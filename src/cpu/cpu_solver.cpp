@@ -112,10 +112,10 @@ class CpuSolver final : public Solver {
   PhaseTimes times() const override { return times_; }
   void reset_times() override { times_ = PhaseTimes{}; }
   double bytes_per_particle() const override {
-    // Storage plus the shadow arrays of the reorder, the sort's permutation and keys, and the
-    // per-step p / rho^2 and sound speed.
+    // Storage plus the shadow arrays of the reorder, the sort's permutation and the per-step
+    // p / rho^2 and sound speed.
     const double shadow = D * (sizeof(Coord) + (P::cell_relative ? 4 : 0) + sizeof(Vel) + sizeof(Real)) + 4 + 4;
-    const double scratch = (shadow + 4 + 4 + 2 * sizeof(Real)) * double(hp_.nf()) /
+    const double scratch = (shadow + 4 + 2 * sizeof(Real)) * double(hp_.nf()) /
                            double(hp_.nf() + hp_.nb());
     return hp_.bytes_per_particle(size_t(ncells_)) + scratch;
   }
