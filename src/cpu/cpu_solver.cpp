@@ -12,7 +12,7 @@
 #include "core/integrate.hpp"
 #include "core/interaction.hpp"
 #include "cpu/cell_sort.hpp"
-#include "cpu/row_sums.hpp"
+#include "cpu/half_stencil.hpp"
 #include "sim/host_particles.hpp"
 
 namespace gridsph {
@@ -49,36 +49,59 @@ class CpuSolver final : public Solver {
     sort_fluid();
     times_.search += seconds_since(t0);
 
-    // Density, EOS and the first half kick in one pass: the kick of particle i touches only v_i,
-    // which the density pass does not read, so fusing them saves a pass and a barrier.
+    // Density: the symmetric sums (half_stencil.hpp) into rho and rho_prev_, then per particle
+    // the mass and self term, the EOS, p / rho^2, the sound speed and the first half kick (the
+    // kick touches only v_i, which the density pass does not read). The force accumulators are
+    // zeroed there for the force sums that follow.
     t0 = Clock::now();
     const auto f = hp_.fluid_view();
     const auto b = hp_.boundary_view();
     const CellTable fc{fstart_.data()}, bc{bstart_.data()};
     const int n = f.n;
-    pr_.resize(size_t(n));
-    c_.resize(size_t(n));
+    for (auto* v : {&pr_, &c_, &mu_prev_}) v->resize(size_t(n));
+    for (int d = 0; d < D; ++d) a_prev_[d].resize(size_t(n));
     Real* const pr = pr_.data();
     Real* const c = c_.data();
+    Real* const rho_prev = rho_prev_.data();
+    Real* const mu_prev = mu_prev_.data();
+    Real* a_prev[D];
+    for (int d = 0; d < D; ++d) a_prev[d] = a_prev_[d].data();
+    const cpu::Split<Real> rho_sum{f.rho, rho_prev};
+    cpu::for_each_layer<D>(g_, fstart_.data(), threads_, [&](int i) {
+      cpu::density_half<P, D>(i, f, rho_sum, fc, b, bc, g_, k_);
+    });
     const double half_dt = dt_prev > 0 ? 0.5 * dt_prev : 0.0;
+    const Real w0 = k_.kernel.w(Real(0));
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (int i = 0; i < n; ++i) {
-      const Real rho = cpu::density_rows<P, D>(i, f, fc, b, bc, g_, k_);
+      const Real rho = k_.mass * (w0 + (f.rho[i] + rho_prev[i]));
       const Real p = k_.eos.pressure(rho);
       f.rho[i] = rho;
       f.p[i] = p;
       pr[i] = pressure_term<Real, D>(k_, rho, p);
       c[i] = k_.eos.sound_speed(rho);
       if (half_dt > 0) kick<P, D>(i, f, half_dt);
+      for (int d = 0; d < D; ++d) f.a[d][i] = a_prev[d][i] = Real(0);
+      f.dtc[i] = mu_prev[i] = Real(0);
     }
     times_.density += seconds_since(t0);
 
+    // Forces: the symmetric sums into a + a_prev_ (acceleration) and dtc + mu_prev_ (largest
+    // |mu_ij|), then gravity and the time-step bound per particle.
     t0 = Clock::now();
+    cpu::Split<Real> acc[D];
+    for (int d = 0; d < D; ++d) acc[d] = {f.a[d], a_prev[d]};
+    const cpu::Split<Real> mu{f.dtc, mu_prev};
+    cpu::for_each_layer<D>(g_, fstart_.data(), threads_, [&](int i) {
+      cpu::force_half<P, D>(i, f, pr, c, acc, mu, fc, b, bc, g_, k_);
+    });
     double dt_min = 1e300;
     int bad = 0;
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(min : dt_min) reduction(+ : bad)
     for (int i = 0; i < n; ++i) {
-      const auto r = cpu::force_rows<P, D>(i, f, pr, c, fc, b, bc, g_, k_);
+      Vec<D, Real> sum;
+      for (int d = 0; d < D; ++d) sum[d] = f.a[d][i] + a_prev[d][i];
+      const auto r = finish_force<Real, D>(k_, sum, c[i], gmax(f.dtc[i], mu_prev[i]));
       bool ok = std::isfinite(double(r.dt)) && std::isfinite(double(f.rho[i]));
       for (int d = 0; d < D; ++d) {
         f.a[d][i] = r.a[d];
@@ -112,10 +135,10 @@ class CpuSolver final : public Solver {
   PhaseTimes times() const override { return times_; }
   void reset_times() override { times_ = PhaseTimes{}; }
   double bytes_per_particle() const override {
-    // Storage plus the shadow arrays of the reorder, the sort's permutation and the per-step
-    // p / rho^2 and sound speed.
+    // Storage plus the shadow arrays of the reorder, the sort's permutation, the per-step
+    // p / rho^2 and sound speed, and the from-previous-layer accumulators (rho, mu, a).
     const double shadow = D * (sizeof(Coord) + (P::cell_relative ? 4 : 0) + sizeof(Vel) + sizeof(Real)) + 4 + 4;
-    const double scratch = (shadow + 4 + 2 * sizeof(Real)) * double(hp_.nf()) /
+    const double scratch = (shadow + 4 + (2 + 2 + D) * sizeof(Real)) * double(hp_.nf()) /
                            double(hp_.nf() + hp_.nb());
     return hp_.bytes_per_particle(size_t(ncells_)) + scratch;
   }
@@ -147,6 +170,8 @@ class CpuSolver final : public Solver {
     }
     slin_.resize(size_t(n));
     sid_.resize(size_t(n));
+    rho_prev_.resize(size_t(n));
+    Real* const rho_prev = rho_prev_.data();
     const int32_t* const perm = perm_.data();
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (int k = 0; k < n; ++k) {
@@ -159,6 +184,7 @@ class CpuSolver final : public Solver {
       }
       slin_[k] = f.lin[i];
       sid_[k] = f.id[i];
+      f.rho[k] = rho_prev[k] = Real(0);  // not carried: the density sums accumulate from zero
     }
     for (int d = 0; d < D; ++d) {
       hp_.x[d].swap(sx_[d]);
@@ -168,7 +194,7 @@ class CpuSolver final : public Solver {
     }
     hp_.lin.swap(slin_);
     hp_.id.swap(sid_);
-    // rho, p, dtc are recomputed from positions every step: no need to carry them along.
+    // p and dtc are recomputed from positions every step: no need to carry them along.
   }
 
   void report_non_finite() const {
@@ -198,6 +224,9 @@ class CpuSolver final : public Solver {
   std::vector<int32_t> slin_;
   std::vector<uint32_t> sid_;
   std::vector<Real> pr_, c_;  // p / rho^2 and sound speed of each fluid particle, this step
+  // The from-previous-layer accumulators of the symmetric sums (half_stencil.hpp); the own-layer
+  // ones are rho, a and dtc themselves.
+  std::vector<Real> rho_prev_, mu_prev_, a_prev_[D];
   PhaseTimes times_;
 };
 

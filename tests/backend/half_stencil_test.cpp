@@ -1,6 +1,7 @@
-// The CPU's vectorised row drivers (src/cpu/row_sums.hpp) give the same density, acceleration and
-// time-step bound as the scalar reference of core/interaction.hpp (the GPU's loop), for every
-// policy in 1D, 2D and 3D: up to the reassociation of the sums, nothing else. The particle set is
+// The CPU's symmetric, vectorised pair passes (src/cpu/half_stencil.hpp) give the same density,
+// acceleration and time-step bound as the scalar reference of core/interaction.hpp (the GPU's
+// loop), for every policy in 1D, 2D and 3D, up to the reassociation of the sums, and the same
+// bits with 1 and 2 threads. The particle set is
 // a jittered lattice with random velocities and densities, fluid and walls, so every branch of
 // the pair physics (approaching and receding pairs, the wall repulsion, pairs outside 2h, rows
 // that end at the arrays' end) is taken; gamma = 5 covers the EOS's pow path.
@@ -14,7 +15,7 @@
 #include "core/interaction.hpp"
 #include "core/precision.hpp"
 #include "cpu/cell_sort.hpp"
-#include "cpu/row_sums.hpp"
+#include "cpu/half_stencil.hpp"
 
 using namespace gridsph;
 
@@ -153,14 +154,50 @@ void check_rows_match_reference(double gamma, double origin) {
   f.id = id.data();
   const CellTable fc{fs.start.data()}, bc{bs.start.data()};
 
+  // The symmetric passes over the whole set, with 1 and with 2 threads.
+  auto run_half = [&](int threads, std::vector<Real>& rho_out, std::vector<Real> (&acc)[D],
+                      std::vector<Real>& mu) {
+    std::vector<Real> own(n, Real(0)), prev(n, Real(0));
+    cpu::for_each_layer<D>(g, fs.start.data(), threads, [&](int i) {
+      cpu::density_half<P, D>(i, f, cpu::Split<Real>{own.data(), prev.data()}, fc, bv, bc, g, k);
+    });
+    rho_out.resize(n);
+    for (int i = 0; i < n; ++i) rho_out[i] = k.mass * (k.kernel.w(Real(0)) + (own[i] + prev[i]));
+    std::vector<Real> a_own[D], a_prev[D], mu_own(n, Real(0)), mu_prev(n, Real(0));
+    cpu::Split<Real> split[D];
+    for (int d = 0; d < D; ++d) {
+      a_own[d].assign(n, Real(0));
+      a_prev[d].assign(n, Real(0));
+      split[d] = {a_own[d].data(), a_prev[d].data()};
+    }
+    cpu::for_each_layer<D>(g, fs.start.data(), threads, [&](int i) {
+      cpu::force_half<P, D>(i, f, prv.data(), cv.data(), split,
+                            cpu::Split<Real>{mu_own.data(), mu_prev.data()}, fc, bv, bc, g, k);
+    });
+    mu.resize(n);
+    for (int d = 0; d < D; ++d) acc[d].resize(n);
+    for (int i = 0; i < n; ++i) {
+      for (int d = 0; d < D; ++d) acc[d][i] = a_own[d][i] + a_prev[d][i];
+      mu[i] = gmax(mu_own[i], mu_prev[i]);
+    }
+  };
+  std::vector<Real> rho1, rho2, acc1[D], acc2[D], mu1, mu2;
+  run_half(1, rho1, acc1, mu1);
+  run_half(2, rho2, acc2, mu2);
+  EXPECT_TRUE(rho1 == rho2) << P::name << " D=" << D << ": density depends on the thread count";
+  for (int d = 0; d < D; ++d)
+    EXPECT_TRUE(acc1[d] == acc2[d]) << P::name << " D=" << D << ": forces depend on the thread count";
+  EXPECT_TRUE(mu1 == mu2);
+
   const double tol = sizeof(Real) == 8 ? 1e-12 : 2e-5;
   int walls_felt = 0;
   for (int i = 0; i < n; ++i) {
     const double r_ref = density_of<P, D>(i, f, fc, bv, bc, g, k);
-    const double r_row = cpu::density_rows<P, D>(i, f, fc, bv, bc, g, k);
-    ASSERT_NEAR(r_row, r_ref, tol * r_ref) << P::name << " D=" << D << " particle " << i;
+    ASSERT_NEAR(double(rho1[i]), r_ref, tol * r_ref) << P::name << " D=" << D << " particle " << i;
     const auto ref = force_of<P, D>(i, f, fc, bv, bc, g, k);
-    const auto row = cpu::force_rows<P, D>(i, f, prv.data(), cv.data(), fc, bv, bc, g, k);
+    Vec<D, Real> a;
+    for (int d = 0; d < D; ++d) a[d] = acc1[d][i];
+    const auto row = finish_force<Real, D>(k, a, cv[i], mu1[i]);
     double amag = 0;
     for (int d = 0; d < D; ++d) amag += double(ref.a[d]) * double(ref.a[d]);
     amag = std::sqrt(amag);
@@ -182,19 +219,19 @@ void all_dims(double gamma, double origin) {
 
 }  // namespace
 
-TEST(RowSums, MatchScalarReference) {
+TEST(HalfStencil, MatchScalarReference) {
 #define GRIDSPH_ROWS_CASE(P) all_dims<P>(7.0, 0.0);
   GRIDSPH_FOR_EACH_POLICY(GRIDSPH_ROWS_CASE)
 #undef GRIDSPH_ROWS_CASE
 }
 
-TEST(RowSums, MatchScalarReferenceFarFromOrigin) {
+TEST(HalfStencil, MatchScalarReferenceFarFromOrigin) {
   all_dims<DoublePolicy>(7.0, 1e3);
   all_dims<GridPolicy>(7.0, 1e4);
   all_dims<GridFloatPolicy>(7.0, 1e4);
 }
 
-TEST(RowSums, MatchScalarReferenceGeneralGamma) {
+TEST(HalfStencil, MatchScalarReferenceGeneralGamma) {
   all_dims<SinglePolicy>(5.0, 0.0);
   all_dims<GridPolicy>(5.0, 0.0);
 }

@@ -1,0 +1,208 @@
+#pragma once
+// The CPU's symmetric pair loop: every fluid-fluid pair is evaluated once, by the particle that
+// comes first in cell order, and its contribution is added to both particles (Newton's third
+// law: W and mu are symmetric in i and j, the momentum term antisymmetric, and the policies'
+// pair vectors are exactly antisymmetric in IEEE arithmetic, r_ji = -r_ij). That halves the
+// fluid-fluid pair work of both passes. Wall pairs stay one-sided gathers (walls do not move).
+//
+// Which pairs: for particle i in cell c, its forward half stencil is the rest of its own cell
+// after i plus the neighbour cells whose linear index is greater than c's (cells are numbered x
+// fastest): in its own row the range [i + 1, end of cell x + 1), and the full 3-cell rows above
+// it. The per-pair physics is the same as everywhere (kernel.w, fluid_pair, wall_pair,
+// finish_force), evaluated in SIMD chunks of W lanes as in row_sums.hpp.
+//
+// Determinism without atomics: a layer is the set of cells with the same index on the last axis
+// (a row of cells in 2D, a slab in 3D, a cell in 1D). A particle's forward stencil lies in its own
+// layer and the next one. Each layer is processed whole by one thread, in particle order, and
+// every particle has two accumulators: `own`, which only its own layer's pass writes, and
+// `from_prev`, which only the previous layer's pass writes. So no two threads ever write the
+// same value, each accumulator receives its contributions in an order fixed by the particle
+// order alone, and the total own + from_prev is the same for any thread count and schedule.
+#include "core/constants.hpp"
+#include "core/interaction.hpp"
+#include "core/neighbour_rows.hpp"
+#include "core/particle_view.hpp"
+#include "core/precision.hpp"
+#include "cpu/row_chunks.hpp"
+
+namespace gridsph::cpu {
+
+// The forward half stencil of particle i in cell c as contiguous ranges, each flagged with whether
+// it lies in the next layer: the rest of its own row ([i + 1, end of cell x + 1)), then each full
+// row whose (z, y) offset is lexicographically positive. In 1D the own row is split at the cell
+// boundary, since there the next cell is the next layer.
+template <int D>
+struct ForwardRows {
+  static constexpr int kMax = RowRanges<D>::kMax + 1;
+  int count = 0;
+  int32_t begin[kMax];
+  int32_t end[kMax];
+  bool next_layer[kMax];
+  void add(int32_t b, int32_t e, bool next) {
+    if (e <= b) return;
+    begin[count] = b;
+    end[count] = e;
+    next_layer[count] = next;
+    ++count;
+  }
+};
+
+template <int D>
+inline ForwardRows<D> forward_rows(const GridFrame<D>& g, const Vec<D, int32_t>& c, int i,
+                                   const int32_t* start) {
+  ForwardRows<D> r;
+  const int32_t x0 = gmax(c[0] - 1, 0);
+  const int32_t x1 = gmin(c[0] + 1, g.n[0] - 1);
+  const int32_t own = g.linear(c);
+  if (D == 1) {
+    r.add(i + 1, start[own + 1], false);
+    if (x1 > c[0]) r.add(start[own + 1], start[own + 2], true);
+    return r;
+  }
+  r.add(i + 1, start[own + (x1 - c[0]) + 1], false);  // own cell after i, then cell x + 1
+  // Rows at offsets (dy, dz) in {-1, 0, 1}^(D-1) with (dz, dy) > (0, 0) lexicographically.
+  constexpr int rows = RowRanges<D>::kMax;
+  for (int k = 0; k < rows; ++k) {
+    int off[3] = {0, 0, 0};
+    int rem = k;
+    for (int d = 1; d < D; ++d) {
+      off[d] = (rem % 3) - 1;
+      rem /= 3;
+    }
+    bool forward = false;  // lexicographic sign, last axis most significant
+    for (int d = D - 1; d >= 1; --d)
+      if (off[d] != 0) {
+        forward = off[d] > 0;
+        break;
+      }
+    if (!forward) continue;
+    Vec<D, int32_t> cc = c;
+    bool ok = true;
+    for (int d = 1; d < D; ++d) {
+      cc[d] = c[d] + off[d];
+      ok = ok && cc[d] >= 0 && cc[d] < g.n[d];
+    }
+    if (!ok) continue;
+    cc[0] = x0;
+    const int32_t lb = g.linear(cc);
+    r.add(start[lb], start[lb + (x1 - x0) + 1], off[D - 1] > 0);
+  }
+  return r;
+}
+
+// Calls body(i) for every fluid particle, a layer at a time per thread, in particle order.
+template <int D, class Body>
+inline void for_each_layer(const GridFrame<D>& g, const int32_t* start, int threads, Body&& body) {
+  int64_t per_layer = 1;
+  for (int d = 0; d < D - 1; ++d) per_layer *= g.n[d];
+  const int layers = g.n[D - 1];
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (int layer = 0; layer < layers; ++layer) {
+    const int b = start[layer * per_layer];
+    const int e = start[(layer + 1) * per_layer];
+    for (int i = b; i < e; ++i) body(i);
+  }
+}
+
+// One accumulator pair per field: own (written by the particle's own layer) and from_prev
+// (written by the previous layer); see the top of this file.
+template <class Real>
+struct Split {
+  Real* own;
+  Real* from_prev;
+  Real* target(bool next_layer) const { return next_layer ? from_prev : own; }
+};
+
+// Density sums, eq. (6) without the mass and the self term: afterwards own[i] + from_prev[i] is
+// sum_{j != i} W(r_ij) over fluid and boundary neighbours. Both must be zero on entry.
+template <class P, int D>
+inline void density_half(int i, const FluidView<P, D>& f, Split<typename P::Real> sum, CellTable fc,
+                         const BoundaryView<P, D>& b, CellTable bc, const GridFrame<D>& g,
+                         const Constants<typename P::Real, D>& k) {
+  using Real = typename P::Real;
+  constexpr int W = P::cpu_lanes;
+  const auto pi = P::template load<D>(f.x, f.cell, i);
+  const Vec<D, int32_t> ci = g.unlinear(f.lin[i]);
+  const auto kern = k.kernel;
+  const Real far = Real(4) * kern.support2;
+  Real mine[W] = {};
+  const ForwardRows<D> fr = forward_rows<D>(g, ci, i, fc.start);
+  for (int r = 0; r < fr.count; ++r) {
+    Real* const out = sum.target(fr.next_layer[r]);
+    for_row_chunks<W>(fr.begin[r], fr.end[r], f.n, [&](int l, int j, bool valid) {
+      const auto rij = P::pair_vector(pi, P::template load<D>(f.x, f.cell, j), g);
+      const Real r2 = valid ? dot(rij, rij) : far;
+      const Real w = kern.w(r2);
+      mine[l] += w;
+      if (valid) out[j] += w;
+    });
+  }
+  if (b.n > 0) {
+    const RowRanges<D> br = candidate_rows<D>(g, ci, bc.start);
+    for (int r = 0; r < br.count; ++r)
+      for_row_chunks<W>(br.begin[r], br.end[r], b.n, [&](int l, int j, bool valid) {
+        const auto rij = P::pair_vector(pi, P::template load<D>(b.x, b.cell, j), g);
+        const Real r2 = valid ? dot(rij, rij) : far;
+        mine[l] += kern.w(r2);
+      });
+  }
+  sum.own[i] += lane_sum<W>(mine);
+}
+
+// Force sums, eq. (7) with (8)-(13) and the wall terms, without gravity: afterwards
+// acc[d].own[i] + acc[d].from_prev[i] is the acceleration sum and max(mu.own[i],
+// mu.from_prev[i]) the largest |mu_ij|. All must be zero on entry. pr and c: p / rho^2 and
+// sound speed per particle.
+template <class P, int D>
+inline void force_half(int i, const FluidView<P, D>& f, const typename P::Real* pr,
+                       const typename P::Real* c, const Split<typename P::Real> (&acc)[D],
+                       Split<typename P::Real> mu, CellTable fc, const BoundaryView<P, D>& b,
+                       CellTable bc, const GridFrame<D>& g,
+                       const Constants<typename P::Real, D>& kref) {
+  using Real = typename P::Real;
+  constexpr int W = P::cpu_lanes;
+  const Constants<Real, D> k = kref;  // a local copy: its fields are loop invariants to the vectoriser
+  const auto me = ForceSubject<P, D>::load(i, f, g, k);
+  const Real far = Real(4) * k.kernel.support2;
+  Real mine[D][W] = {};
+  Real mine_mu[W] = {};
+
+  const ForwardRows<D> fr = forward_rows<D>(g, me.cell, i, fc.start);
+  for (int r = 0; r < fr.count; ++r) {
+    Real* out[D];
+    for (int d = 0; d < D; ++d) out[d] = acc[d].target(fr.next_layer[r]);
+    Real* const out_mu = mu.target(fr.next_layer[r]);
+    for_row_chunks<W>(fr.begin[r], fr.end[r], f.n, [&](int l, int j, bool valid) {
+      const auto rij = P::pair_vector(me.pos, P::template load<D>(f.x, f.cell, j), g);
+      const Real r2 = valid ? dot(rij, rij) : far;
+      Real vr = Real(0);
+      for (int d = 0; d < D; ++d) vr += Real(me.v[d] - f.v[d][j]) * rij[d];
+      Real s, amu;
+      fluid_pair<Real, D>(k, me.rho, me.pr, me.c, r2, vr, f.rho[j], pr[j], c[j], s, amu);
+      for (int d = 0; d < D; ++d) mine[d][l] += s * rij[d];
+      mine_mu[l] = gmax(mine_mu[l], amu);
+      if (valid) {  // Newton's third law: r_ji = -r_ij, the same s and |mu|
+        for (int d = 0; d < D; ++d) out[d][j] -= s * rij[d];
+        out_mu[j] = gmax(out_mu[j], amu);
+      }
+    });
+  }
+  if (b.n > 0) {
+    const RowRanges<D> br = candidate_rows<D>(g, me.cell, bc.start);
+    for (int r = 0; r < br.count; ++r)
+      for_row_chunks<W>(br.begin[r], br.end[r], b.n, [&](int l, int j, bool valid) {
+        const auto rij = P::pair_vector(me.pos, P::template load<D>(b.x, b.cell, j), g);
+        const Real r2 = valid ? dot(rij, rij) : far;
+        Real vr = Real(0);
+        for (int d = 0; d < D; ++d) vr += Real(me.v[d]) * rij[d];
+        Real s, amu;
+        wall_pair<Real, D>(k, me.rho, me.pr, me.c, r2, vr, s, amu);
+        for (int d = 0; d < D; ++d) mine[d][l] += s * rij[d];
+        mine_mu[l] = gmax(mine_mu[l], amu);
+      });
+  }
+  for (int d = 0; d < D; ++d) acc[d].own[i] += lane_sum<W>(mine[d]);
+  mu.own[i] = gmax(mu.own[i], lane_max<W>(mine_mu));
+}
+
+}  // namespace gridsph::cpu

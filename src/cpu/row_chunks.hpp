@@ -1,0 +1,43 @@
+#pragma once
+// SIMD chunks over a candidate row, for the CPU's pair loops (half_stencil.hpp): the per-pair
+// physics of interaction.hpp evaluated for every candidate of a row in SIMD lanes instead of one
+// candidate at a time behind a branch.
+//
+// A row of candidate cells is a contiguous particle range [b, e) of 12 to 24 particles in 2D, too
+// short for a plain SIMD loop (its remainder runs scalar). So the range is walked in chunks of
+// exactly W lanes, the lanes past e masked (they read particles of other cells: valid memory);
+// only where a chunk would run past the end of the arrays does the rest go one by one. Each lane
+// keeps its own partial sums, added up in lane order at the end.
+//
+// The order of every addition is fixed by the code, never by the thread count.
+#include "core/hd.hpp"
+
+namespace gridsph::cpu {
+
+// Calls pair(lane, j, valid) for j in [b, e) in chunks of W lanes; `valid` is false for the
+// padding lanes of the last chunk. n is the length of the arrays behind j.
+template <int W, class Pair>
+inline void for_row_chunks(int b, int e, int n, Pair&& pair) {
+  int jb = b;
+  for (; jb < e && jb + W <= n; jb += W) {
+#pragma omp simd
+    for (int l = 0; l < W; ++l) pair(l, jb + l, jb + l < e);
+  }
+  for (int j = jb; j < e; ++j) pair(j - jb, j, true);  // e - jb < W here
+}
+
+template <int W, class Real>
+inline Real lane_sum(const Real (&v)[W]) {
+  Real s = v[0];
+  for (int l = 1; l < W; ++l) s += v[l];
+  return s;
+}
+
+template <int W, class Real>
+inline Real lane_max(const Real (&v)[W]) {
+  Real s = v[0];
+  for (int l = 1; l < W; ++l) s = gmax(s, v[l]);
+  return s;
+}
+
+}  // namespace gridsph::cpu
