@@ -1,8 +1,9 @@
 #pragma once
-// The SPH sums for one particle i, written once for every precision policy P and dimension D and
-// called per particle by both backends (an OpenMP loop on the CPU, one thread per particle on the
-// GPU). Each is a pure gather: it reads its neighbours and writes only particle i, in a fixed
-// order (cell order, then sorted order within a cell), so results do not depend on threading.
+// The SPH sums for one particle i, written once for every precision policy P and dimension D.
+// density_of and force_of are the GPU's loops (one thread per particle) and the reference the
+// CPU's symmetric passes are tested against: each is a pure gather that reads its neighbours and
+// writes only particle i, in a fixed order (cell order, then sorted order within a cell). The
+// per-pair pieces (kernel.w, fluid_pair, wall_pair, finish_force) are what every loop shares.
 #include "constants.hpp"
 #include "neighbour_rows.hpp"
 #include "particle_view.hpp"
