@@ -56,7 +56,6 @@ class CpuSolver final : public Solver {
     t0 = Clock::now();
     const auto f = hp_.fluid_view();
     const auto b = hp_.boundary_view();
-    const CellTable fc{fstart_.data()}, bc{bstart_.data()};
     const int n = f.n;
     for (auto* v : {&pr_, &c_, &mu_prev_}) v->resize(size_t(n));
     for (int d = 0; d < D; ++d) a_prev_[d].resize(size_t(n));
@@ -67,8 +66,9 @@ class CpuSolver final : public Solver {
     Real* a_prev[D];
     for (int d = 0; d < D; ++d) a_prev[d] = a_prev_[d].data();
     const cpu::Split<Real> rho_sum{f.rho, rho_prev};
-    cpu::for_each_layer<D>(g_, fstart_.data(), threads_, [&](int i) {
-      cpu::density_half<P, D>(i, f, rho_sum, fc, b, bc, g_, k_);
+    const int32_t* const wall_start = b.n > 0 ? bstart_.data() : nullptr;
+    cpu::for_each_layer<D>(g_, fstart_.data(), wall_start, threads_, [&](int i, const auto& rows) {
+      cpu::density_half<P, D>(i, rows, f, rho_sum, b, g_, k_);
     });
     const double half_dt = dt_prev > 0 ? 0.5 * dt_prev : 0.0;
     const Real w0 = k_.kernel.w(Real(0));
@@ -92,8 +92,8 @@ class CpuSolver final : public Solver {
     cpu::Split<Real> acc[D];
     for (int d = 0; d < D; ++d) acc[d] = {f.a[d], a_prev[d]};
     const cpu::Split<Real> mu{f.dtc, mu_prev};
-    cpu::for_each_layer<D>(g_, fstart_.data(), threads_, [&](int i) {
-      cpu::force_half<P, D>(i, f, pr, c, acc, mu, fc, b, bc, g_, k_);
+    cpu::for_each_layer<D>(g_, fstart_.data(), wall_start, threads_, [&](int i, const auto& rows) {
+      cpu::force_half<P, D>(i, rows, f, pr, c, acc, mu, b, g_, k_);
     });
     double dt_min = 1e300;
     int bad = 0;

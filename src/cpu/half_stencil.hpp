@@ -27,10 +27,12 @@
 
 namespace gridsph::cpu {
 
-// The forward half stencil of particle i in cell c as contiguous ranges, each flagged with whether
-// it lies in the next layer: the rest of its own row ([i + 1, end of cell x + 1)), then each full
-// row whose (z, y) offset is lexicographically positive. In 1D the own row is split at the cell
-// boundary, since there the next cell is the next layer.
+// The forward half stencil of the particles of cell c as contiguous ranges, each flagged with
+// whether it lies in the next layer, computed once per cell: for particle i the rest of its own
+// row, [i + 1, own_end) (own_end: the end of cell x + 1; in 1D the end of cell c itself, since
+// there cell x + 1 is the next layer), then the ranges in `rest` (each full row whose (z, y)
+// offset is lexicographically positive; in 1D cell x + 1). `wall` holds the cell's 3^(D-1) rows
+// of boundary candidates (all of them: wall pairs are one-sided).
 template <int D>
 struct ForwardRows {
   static constexpr int kMax = RowRanges<D>::kMax + 1;
@@ -48,18 +50,27 @@ struct ForwardRows {
 };
 
 template <int D>
-inline ForwardRows<D> forward_rows(const GridFrame<D>& g, const Vec<D, int32_t>& c, int i,
-                                   const int32_t* start) {
-  ForwardRows<D> r;
+struct CellRows {
+  int32_t own_end;
+  ForwardRows<D> rest;
+  RowRanges<D> wall;
+};
+
+template <int D>
+inline CellRows<D> cell_rows(const GridFrame<D>& g, const Vec<D, int32_t>& c, const int32_t* start,
+                             const int32_t* wall_start) {
+  CellRows<D> r;
+  r.wall.count = 0;
+  if (wall_start) r.wall = candidate_rows<D>(g, c, wall_start);
   const int32_t x0 = gmax(c[0] - 1, 0);
   const int32_t x1 = gmin(c[0] + 1, g.n[0] - 1);
   const int32_t own = g.linear(c);
   if (D == 1) {
-    r.add(i + 1, start[own + 1], false);
-    if (x1 > c[0]) r.add(start[own + 1], start[own + 2], true);
+    r.own_end = start[own + 1];
+    if (x1 > c[0]) r.rest.add(start[own + 1], start[own + 2], true);
     return r;
   }
-  r.add(i + 1, start[own + (x1 - c[0]) + 1], false);  // own cell after i, then cell x + 1
+  r.own_end = start[own + (x1 - c[0]) + 1];  // own cell, then cell x + 1
   // Rows at offsets (dy, dz) in {-1, 0, 1}^(D-1) with (dz, dy) > (0, 0) lexicographically.
   constexpr int rows = RowRanges<D>::kMax;
   for (int k = 0; k < rows; ++k) {
@@ -85,22 +96,28 @@ inline ForwardRows<D> forward_rows(const GridFrame<D>& g, const Vec<D, int32_t>&
     if (!ok) continue;
     cc[0] = x0;
     const int32_t lb = g.linear(cc);
-    r.add(start[lb], start[lb + (x1 - x0) + 1], off[D - 1] > 0);
+    r.rest.add(start[lb], start[lb + (x1 - x0) + 1], off[D - 1] > 0);
   }
   return r;
 }
 
-// Calls body(i) for every fluid particle, a layer at a time per thread, in particle order.
+// Calls body(i, rows) for every fluid particle, a layer at a time per thread, in particle order,
+// with the rows of its cell. wall_start: the boundary's cell table, or null without walls.
 template <int D, class Body>
-inline void for_each_layer(const GridFrame<D>& g, const int32_t* start, int threads, Body&& body) {
+inline void for_each_layer(const GridFrame<D>& g, const int32_t* start, const int32_t* wall_start,
+                           int threads, Body&& body) {
   int64_t per_layer = 1;
   for (int d = 0; d < D - 1; ++d) per_layer *= g.n[d];
   const int layers = g.n[D - 1];
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int layer = 0; layer < layers; ++layer) {
-    const int b = start[layer * per_layer];
-    const int e = start[(layer + 1) * per_layer];
-    for (int i = b; i < e; ++i) body(i);
+    const int64_t c_end = (layer + 1) * per_layer;
+    for (int64_t cell = layer * per_layer; cell < c_end; ++cell) {
+      const int b = start[cell], e = start[cell + 1];
+      if (b == e) continue;
+      const CellRows<D> rows = cell_rows<D>(g, g.unlinear(int32_t(cell)), start, wall_start);
+      for (int i = b; i < e; ++i) body(i, rows);
+    }
   }
 }
 
@@ -116,36 +133,33 @@ struct Split {
 // Density sums, eq. (6) without the mass and the self term: afterwards own[i] + from_prev[i] is
 // sum_{j != i} W(r_ij) over fluid and boundary neighbours. Both must be zero on entry.
 template <class P, int D>
-inline void density_half(int i, const FluidView<P, D>& f, Split<typename P::Real> sum, CellTable fc,
-                         const BoundaryView<P, D>& b, CellTable bc, const GridFrame<D>& g,
-                         const Constants<typename P::Real, D>& k) {
+inline void density_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
+                         Split<typename P::Real> sum, const BoundaryView<P, D>& b,
+                         const GridFrame<D>& g, const Constants<typename P::Real, D>& k) {
   using Real = typename P::Real;
   constexpr int W = P::cpu_lanes;
   const auto pi = P::template load<D>(f.x, f.cell, i);
-  const Vec<D, int32_t> ci = g.unlinear(f.lin[i]);
   const auto kern = k.kernel;
   const Real far = Real(4) * kern.support2;
   Real mine[W] = {};
-  const ForwardRows<D> fr = forward_rows<D>(g, ci, i, fc.start);
-  for (int r = 0; r < fr.count; ++r) {
-    Real* const out = sum.target(fr.next_layer[r]);
-    for_row_chunks<W>(fr.begin[r], fr.end[r], f.n, [&](int l, int j, bool valid) {
+  auto fluid = [&](int jb, int je, Real* out) {
+    for_row_chunks<W>(jb, je, f.n, [&](int l, int j, bool valid) {
       const auto rij = P::pair_vector(pi, P::template load<D>(f.x, f.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       const Real w = kern.w(r2);
       mine[l] += w;
       if (valid) out[j] += w;
     });
-  }
-  if (b.n > 0) {
-    const RowRanges<D> br = candidate_rows<D>(g, ci, bc.start);
-    for (int r = 0; r < br.count; ++r)
-      for_row_chunks<W>(br.begin[r], br.end[r], b.n, [&](int l, int j, bool valid) {
-        const auto rij = P::pair_vector(pi, P::template load<D>(b.x, b.cell, j), g);
-        const Real r2 = valid ? dot(rij, rij) : far;
-        mine[l] += kern.w(r2);
-      });
-  }
+  };
+  fluid(i + 1, rows.own_end, sum.own);
+  for (int r = 0; r < rows.rest.count; ++r)
+    fluid(rows.rest.begin[r], rows.rest.end[r], sum.target(rows.rest.next_layer[r]));
+  for (int r = 0; r < rows.wall.count; ++r)
+    for_row_chunks<W>(rows.wall.begin[r], rows.wall.end[r], b.n, [&](int l, int j, bool valid) {
+      const auto rij = P::pair_vector(pi, P::template load<D>(b.x, b.cell, j), g);
+      const Real r2 = valid ? dot(rij, rij) : far;
+      mine[l] += kern.w(r2);
+    });
   sum.own[i] += lane_sum<W>(mine);
 }
 
@@ -154,10 +168,10 @@ inline void density_half(int i, const FluidView<P, D>& f, Split<typename P::Real
 // mu.from_prev[i]) the largest |mu_ij|. All must be zero on entry. pr and c: p / rho^2 and
 // sound speed per particle.
 template <class P, int D>
-inline void force_half(int i, const FluidView<P, D>& f, const typename P::Real* pr,
-                       const typename P::Real* c, const Split<typename P::Real> (&acc)[D],
-                       Split<typename P::Real> mu, CellTable fc, const BoundaryView<P, D>& b,
-                       CellTable bc, const GridFrame<D>& g,
+inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
+                       const typename P::Real* pr, const typename P::Real* c,
+                       const Split<typename P::Real> (&acc)[D], Split<typename P::Real> mu,
+                       const BoundaryView<P, D>& b, const GridFrame<D>& g,
                        const Constants<typename P::Real, D>& kref) {
   using Real = typename P::Real;
   constexpr int W = P::cpu_lanes;
@@ -166,13 +180,11 @@ inline void force_half(int i, const FluidView<P, D>& f, const typename P::Real* 
   const Real far = Real(4) * k.kernel.support2;
   Real mine[D][W] = {};
   Real mine_mu[W] = {};
-
-  const ForwardRows<D> fr = forward_rows<D>(g, me.cell, i, fc.start);
-  for (int r = 0; r < fr.count; ++r) {
+  auto fluid = [&](int jb, int je, bool next_layer) {
     Real* out[D];
-    for (int d = 0; d < D; ++d) out[d] = acc[d].target(fr.next_layer[r]);
-    Real* const out_mu = mu.target(fr.next_layer[r]);
-    for_row_chunks<W>(fr.begin[r], fr.end[r], f.n, [&](int l, int j, bool valid) {
+    for (int d = 0; d < D; ++d) out[d] = acc[d].target(next_layer);
+    Real* const out_mu = mu.target(next_layer);
+    for_row_chunks<W>(jb, je, f.n, [&](int l, int j, bool valid) {
       const auto rij = P::pair_vector(me.pos, P::template load<D>(f.x, f.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       Real vr = Real(0);
@@ -186,21 +198,21 @@ inline void force_half(int i, const FluidView<P, D>& f, const typename P::Real* 
         out_mu[j] = gmax(out_mu[j], amu);
       }
     });
-  }
-  if (b.n > 0) {
-    const RowRanges<D> br = candidate_rows<D>(g, me.cell, bc.start);
-    for (int r = 0; r < br.count; ++r)
-      for_row_chunks<W>(br.begin[r], br.end[r], b.n, [&](int l, int j, bool valid) {
-        const auto rij = P::pair_vector(me.pos, P::template load<D>(b.x, b.cell, j), g);
-        const Real r2 = valid ? dot(rij, rij) : far;
-        Real vr = Real(0);
-        for (int d = 0; d < D; ++d) vr += Real(me.v[d]) * rij[d];
-        Real s, amu;
-        wall_pair<Real, D>(k, me.rho, me.pr, me.c, r2, vr, s, amu);
-        for (int d = 0; d < D; ++d) mine[d][l] += s * rij[d];
-        mine_mu[l] = gmax(mine_mu[l], amu);
-      });
-  }
+  };
+  fluid(i + 1, rows.own_end, false);
+  for (int r = 0; r < rows.rest.count; ++r)
+    fluid(rows.rest.begin[r], rows.rest.end[r], rows.rest.next_layer[r]);
+  for (int r = 0; r < rows.wall.count; ++r)
+    for_row_chunks<W>(rows.wall.begin[r], rows.wall.end[r], b.n, [&](int l, int j, bool valid) {
+      const auto rij = P::pair_vector(me.pos, P::template load<D>(b.x, b.cell, j), g);
+      const Real r2 = valid ? dot(rij, rij) : far;
+      Real vr = Real(0);
+      for (int d = 0; d < D; ++d) vr += Real(me.v[d]) * rij[d];
+      Real s, amu;
+      wall_pair<Real, D>(k, me.rho, me.pr, me.c, r2, vr, s, amu);
+      for (int d = 0; d < D; ++d) mine[d][l] += s * rij[d];
+      mine_mu[l] = gmax(mine_mu[l], amu);
+    });
   for (int d = 0; d < D; ++d) acc[d].own[i] += lane_sum<W>(mine[d]);
   mu.own[i] = gmax(mu.own[i], lane_max<W>(mine_mu));
 }

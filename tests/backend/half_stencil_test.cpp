@@ -158,8 +158,8 @@ void check_rows_match_reference(double gamma, double origin) {
   auto run_half = [&](int threads, std::vector<Real>& rho_out, std::vector<Real> (&acc)[D],
                       std::vector<Real>& mu) {
     std::vector<Real> own(n, Real(0)), prev(n, Real(0));
-    cpu::for_each_layer<D>(g, fs.start.data(), threads, [&](int i) {
-      cpu::density_half<P, D>(i, f, cpu::Split<Real>{own.data(), prev.data()}, fc, bv, bc, g, k);
+    cpu::for_each_layer<D>(g, fs.start.data(), bs.start.data(), threads, [&](int i, const auto& rows) {
+      cpu::density_half<P, D>(i, rows, f, cpu::Split<Real>{own.data(), prev.data()}, bv, g, k);
     });
     rho_out.resize(n);
     for (int i = 0; i < n; ++i) rho_out[i] = k.mass * (k.kernel.w(Real(0)) + (own[i] + prev[i]));
@@ -170,9 +170,9 @@ void check_rows_match_reference(double gamma, double origin) {
       a_prev[d].assign(n, Real(0));
       split[d] = {a_own[d].data(), a_prev[d].data()};
     }
-    cpu::for_each_layer<D>(g, fs.start.data(), threads, [&](int i) {
-      cpu::force_half<P, D>(i, f, prv.data(), cv.data(), split,
-                            cpu::Split<Real>{mu_own.data(), mu_prev.data()}, fc, bv, bc, g, k);
+    cpu::for_each_layer<D>(g, fs.start.data(), bs.start.data(), threads, [&](int i, const auto& rows) {
+      cpu::force_half<P, D>(i, rows, f, prv.data(), cv.data(), split,
+                            cpu::Split<Real>{mu_own.data(), mu_prev.data()}, bv, g, k);
     });
     mu.resize(n);
     for (int d = 0; d < D; ++d) acc[d].resize(n);
