@@ -43,8 +43,8 @@ GRIDSPH_HD typename P::Real density_of(int i, const FluidView<P, D>& f, CellTabl
 // What the pair sums need of a particle besides its position and velocity: p / rho^2 and the
 // sound speed, functions of its density only. The GPU evaluates them per pair; the CPU once per
 // particle after the density pass (the same expressions, so the same bits).
-template <class Real, int D>
-GRIDSPH_HD Real pressure_term(const Constants<Real, D>&, Real rho, Real p) {
+template <class Real>
+GRIDSPH_HD Real pressure_term(Real rho, Real p) {
   return p / (rho * rho);
 }
 
@@ -70,7 +70,7 @@ struct ForceSubject {
     s.cell = g.unlinear(f.lin[i]);
     for (int d = 0; d < D; ++d) s.v[d] = f.v[d][i];
     s.rho = f.rho[i];
-    s.pr = pressure_term<Real, D>(k, s.rho, f.p[i]);
+    s.pr = pressure_term(s.rho, f.p[i]);
     s.c = k.eos.sound_speed(s.rho);
     return s;
   }
@@ -127,8 +127,8 @@ GRIDSPH_HD ForceResult<Real, D> finish_force(const Constants<Real, D>& k, Vec<D,
 // only with physics.wall_viscosity (it then slows the drainage along the walls noticeably at
 // coarse resolution, see docs/physics.md).
 // The per-pair physics lives in fluid_pair / wall_pair so that any other loop driver uses exactly
-// the same formulas: the CPU runs them in SIMD chunks of whole rows (src/cpu/row_sums.hpp), the
-// GPU and the CPU's general-gamma path run this loop, one candidate at a time behind a branch on
+// the same formulas: the CPU runs them once per pair in SIMD chunks of rows
+// (src/cpu/half_stencil.hpp), the GPU runs this loop, one candidate at a time behind a branch on
 // r < 2h.
 template <class P, int D>
 GRIDSPH_HD ForceResult<typename P::Real, D> force_of(int i, const FluidView<P, D>& f, CellTable fc,
@@ -150,7 +150,7 @@ GRIDSPH_HD ForceResult<typename P::Real, D> force_of(int i, const FluidView<P, D
       for (int d = 0; d < D; ++d) vr += Real(me.v[d] - f.v[d][j]) * rij[d];
       Real s, amu;
       const Real rho_j = f.rho[j];
-      fluid_pair<Real, D>(k, me.rho, me.pr, me.c, r2, vr, rho_j, pressure_term<Real, D>(k, rho_j, f.p[j]),
+      fluid_pair<Real, D>(k, me.rho, me.pr, me.c, r2, vr, rho_j, pressure_term(rho_j, f.p[j]),
                           k.eos.sound_speed(rho_j), s, amu);
       for (int d = 0; d < D; ++d) acc[d] += s * rij[d];
       max_mu = gmax(max_mu, amu);

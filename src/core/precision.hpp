@@ -10,7 +10,7 @@
 //   advance          - the position update x += dt v, re-basing cell and offset where needed
 //   to_double / from_double - absolute position in double, for input, output and gauges
 // and one tuning figure, cpu_lanes: how many candidates the CPU's row loops evaluate per SIMD
-// chunk (src/cpu/row_sums.hpp; measured per mode, docs/performance.md).
+// chunk (src/cpu/row_chunks.hpp; measured per mode, docs/performance.md).
 // Physics code is written once against this interface (interaction.hpp, integrate.hpp).
 #include <cstdint>
 

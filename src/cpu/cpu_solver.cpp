@@ -78,7 +78,7 @@ class CpuSolver final : public Solver {
       const Real p = k_.eos.pressure(rho);
       f.rho[i] = rho;
       f.p[i] = p;
-      pr[i] = pressure_term<Real, D>(k_, rho, p);
+      pr[i] = pressure_term(rho, p);
       c[i] = k_.eos.sound_speed(rho);
       if (half_dt > 0) kick<P, D>(i, f, half_dt);
       for (int d = 0; d < D; ++d) f.a[d][i] = a_prev[d][i] = Real(0);

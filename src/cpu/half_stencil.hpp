@@ -9,7 +9,7 @@
 // after i plus the neighbour cells whose linear index is greater than c's (cells are numbered x
 // fastest): in its own row the range [i + 1, end of cell x + 1), and the full 3-cell rows above
 // it. The per-pair physics is the same as everywhere (kernel.w, fluid_pair, wall_pair,
-// finish_force), evaluated in SIMD chunks of W lanes as in row_sums.hpp.
+// finish_force), evaluated in SIMD chunks of W lanes (row_chunks.hpp).
 //
 // Determinism without atomics: a layer is the set of cells with the same index on the last axis
 // (a row of cells in 2D, a slab in 3D, a cell in 1D). A particle's forward stencil lies in its own

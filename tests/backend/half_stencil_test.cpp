@@ -131,7 +131,7 @@ void check_rows_match_reference(double gamma, double origin) {
   for (int i = 0; i < n; ++i) {
     rhov[i] = Real(rho(rng));
     pv[i] = k.eos.pressure(rhov[i]);
-    prv[i] = pressure_term<Real, D>(k, rhov[i], pv[i]);
+    prv[i] = pressure_term(rhov[i], pv[i]);
     cv[i] = k.eos.sound_speed(rhov[i]);
   }
   std::vector<uint32_t> id(n);
