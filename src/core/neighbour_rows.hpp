@@ -18,30 +18,42 @@ struct RowRanges {
   int32_t end[kMax];
 };
 
+// The k-th of the 3^(D-1) rows around cell c (k in [0, kMax)): its offsets on the axes above x
+// (each -1, 0 or 1; off[0] = 0, axis 1 fastest) and its particles, cells x - 1 .. x + 1 of that
+// row clamped to the grid, as one contiguous range [b, e). False when the row lies outside the
+// grid. Shared by the gather rows below and the CPU's forward half stencil.
+template <int D>
+GRIDSPH_HD bool row_at(const GridFrame<D>& g, const Vec<D, int32_t>& c, int k, const int32_t* start,
+                       Vec<D, int32_t>& off, int32_t& b, int32_t& e) {
+  Vec<D, int32_t> cc = c;
+  off[0] = 0;
+  int rem = k;
+  bool ok = true;
+  for (int d = 1; d < D; ++d) {
+    off[d] = (rem % 3) - 1;
+    rem /= 3;
+    cc[d] = c[d] + off[d];
+    ok = ok && cc[d] >= 0 && cc[d] < g.n[d];
+  }
+  if (!ok) return false;
+  const int32_t x0 = gmax(c[0] - 1, 0);
+  const int32_t x1 = gmin(c[0] + 1, g.n[0] - 1);
+  cc[0] = x0;
+  const int32_t lb = g.linear(cc);
+  b = start[lb];
+  e = start[lb + (x1 - x0) + 1];
+  return true;
+}
+
 template <int D>
 GRIDSPH_HD RowRanges<D> candidate_rows(const GridFrame<D>& g, const Vec<D, int32_t>& c,
                                        const int32_t* start) {
   RowRanges<D> r;
   r.count = 0;
-  const int32_t x0 = gmax(c[0] - 1, 0);
-  const int32_t x1 = gmin(c[0] + 1, g.n[0] - 1);
-  const int rows = RowRanges<D>::kMax;
-  for (int k = 0; k < rows; ++k) {
-    Vec<D, int32_t> cc = c;
-    int rem = k;
-    bool ok = true;
-    for (int d = 1; d < D; ++d) {
-      cc[d] = c[d] + (rem % 3) - 1;
-      rem /= 3;
-      ok = ok && cc[d] >= 0 && cc[d] < g.n[d];
-    }
-    if (!ok) continue;
-    cc[0] = x0;
-    const int32_t lb = g.linear(cc);
-    const int32_t le = lb + (x1 - x0);
-    const int32_t b = start[lb];
-    const int32_t e = start[le + 1];
-    if (e > b) {
+  for (int k = 0; k < RowRanges<D>::kMax; ++k) {
+    Vec<D, int32_t> off;
+    int32_t b, e;
+    if (row_at<D>(g, c, k, start, off, b, e) && e > b) {
       r.begin[r.count] = b;
       r.end[r.count] = e;
       ++r.count;

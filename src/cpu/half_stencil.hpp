@@ -62,7 +62,6 @@ inline CellRows<D> cell_rows(const GridFrame<D>& g, const Vec<D, int32_t>& c, co
   CellRows<D> r;
   r.wall.count = 0;
   if (wall_start) r.wall = candidate_rows<D>(g, c, wall_start);
-  const int32_t x0 = gmax(c[0] - 1, 0);
   const int32_t x1 = gmin(c[0] + 1, g.n[0] - 1);
   const int32_t own = g.linear(c);
   if (D == 1) {
@@ -71,32 +70,18 @@ inline CellRows<D> cell_rows(const GridFrame<D>& g, const Vec<D, int32_t>& c, co
     return r;
   }
   r.own_end = start[own + (x1 - c[0]) + 1];  // own cell, then cell x + 1
-  // Rows at offsets (dy, dz) in {-1, 0, 1}^(D-1) with (dz, dy) > (0, 0) lexicographically.
-  constexpr int rows = RowRanges<D>::kMax;
-  for (int k = 0; k < rows; ++k) {
-    int off[3] = {0, 0, 0};
-    int rem = k;
-    for (int d = 1; d < D; ++d) {
-      off[d] = (rem % 3) - 1;
-      rem /= 3;
-    }
-    bool forward = false;  // lexicographic sign, last axis most significant
+  // The rows whose (z, y) offset is lexicographically positive (last axis most significant).
+  for (int k = 0; k < RowRanges<D>::kMax; ++k) {
+    Vec<D, int32_t> off;
+    int32_t b, e;
+    if (!row_at<D>(g, c, k, start, off, b, e)) continue;
+    bool forward = false;
     for (int d = D - 1; d >= 1; --d)
       if (off[d] != 0) {
         forward = off[d] > 0;
         break;
       }
-    if (!forward) continue;
-    Vec<D, int32_t> cc = c;
-    bool ok = true;
-    for (int d = 1; d < D; ++d) {
-      cc[d] = c[d] + off[d];
-      ok = ok && cc[d] >= 0 && cc[d] < g.n[d];
-    }
-    if (!ok) continue;
-    cc[0] = x0;
-    const int32_t lb = g.linear(cc);
-    r.rest.add(start[lb], start[lb + (x1 - x0) + 1], off[D - 1] > 0);
+    if (forward) r.rest.add(b, e, off[D - 1] > 0);
   }
   return r;
 }
