@@ -11,6 +11,8 @@ else()
 endif()
 option(GRIDSPH_CUDA "Build the CUDA backend (needs nvcc; runs only where a GPU is present)" ${_cuda_default})
 option(GRIDSPH_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(GRIDSPH_CUDA_EMULATION
+  "Also compile the CUDA backend's sources as C++ against an emulated device and run the CUDA tests on it" OFF)
 option(GRIDSPH_TESTS "Build the tests" ON)
 option(GRIDSPH_BENCH "Build the micro-benchmarks (Google Benchmark)" ON)
 
@@ -37,7 +39,7 @@ target_include_directories(gridsph_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/sr
 
 # host: everything but the backends' kernels (case files, output, measurements, run loop).
 file(GLOB GRIDSPH_HOST_SOURCES CONFIGURE_DEPENDS
-  src/case/*.cpp src/io/*.cpp src/measure/*.cpp src/sim/*.cpp src/cpu/*.cpp)
+  src/case/*.cpp src/io/*.cpp src/measure/*.cpp src/run/*.cpp src/cpu/*.cpp)
 add_library(gridsph_lib STATIC ${GRIDSPH_HOST_SOURCES})
 target_link_libraries(gridsph_lib PUBLIC gridsph_core OpenMP::OpenMP_CXX fmt::fmt
                       nlohmann_json::nlohmann_json PkgConfig::TOMLPP)
@@ -51,16 +53,20 @@ endif()
 # changes a rounded result: no reassociation, no fast-math.
 target_compile_options(gridsph_lib PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno -fno-trapping-math>)
 
+# The CUDA backend library a program links (see src/cuda/CMakeLists.txt): the real one, or the
+# stand-in that reports "no CUDA backend". gridsph_lib calls it (run/make_solver.cpp) without
+# linking it, so each program picks exactly one: link it after gridsph_lib.
+add_subdirectory(src/cuda)
 if(GRIDSPH_CUDA)
-  add_subdirectory(src/cuda)
-  target_compile_definitions(gridsph_lib PUBLIC GRIDSPH_HAVE_CUDA=1)
-  target_link_libraries(gridsph_lib PUBLIC gridsph_cuda)
+  set(GRIDSPH_CUDA_BACKEND gridsph_cuda)
+else()
+  set(GRIDSPH_CUDA_BACKEND gridsph_cuda_none)
 endif()
 
 # ---- program --------------------------------------------------------------------------------
 file(GLOB GRIDSPH_APP_SOURCES CONFIGURE_DEPENDS apps/gridsph/*.cpp)
 add_executable(gridsph ${GRIDSPH_APP_SOURCES})
-target_link_libraries(gridsph PRIVATE gridsph_lib CLI11::CLI11)
+target_link_libraries(gridsph PRIVATE gridsph_lib ${GRIDSPH_CUDA_BACKEND} CLI11::CLI11)
 gridsph_warnings(gridsph)
 
 # ---- tests and benchmarks -------------------------------------------------------------------

@@ -15,8 +15,9 @@
 #include "case/particle_builder.hpp"
 #include "core/kernel.hpp"
 #include "core/precision.hpp"
-#include "sim/bench_runner.hpp"
-#include "sim/solver.hpp"
+#include "run/bench_runner.hpp"
+#include "model/solver.hpp"
+#include "run/make_solver.hpp"
 
 namespace gridsph {
 namespace {

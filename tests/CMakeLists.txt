@@ -4,7 +4,7 @@ include(GoogleTest)
 # Every *_test.cpp below tests/ goes into one executable; ctest lists each TEST separately.
 file(GLOB_RECURSE GRIDSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(gridsph_tests ${GRIDSPH_TEST_SOURCES})
-target_link_libraries(gridsph_tests PRIVATE gridsph_lib GTest::gtest_main)
+target_link_libraries(gridsph_tests PRIVATE gridsph_lib ${GRIDSPH_CUDA_BACKEND} GTest::gtest_main)
 target_include_directories(gridsph_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(gridsph_tests PRIVATE
   GRIDSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -6,7 +6,7 @@
 #include "case/case_reader.hpp"
 #include "case/input_error.hpp"
 #include "commands.hpp"
-#include "sim/bench_runner.hpp"
+#include "run/bench_runner.hpp"
 
 namespace gridsph::app {
 

@@ -3,7 +3,8 @@
 
 #include "case/particle_builder.hpp"
 #include "commands.hpp"
-#include "sim/solver.hpp"
+#include "model/solver.hpp"
+#include "run/make_solver.hpp"
 
 namespace gridsph::app {
 

@@ -1,6 +1,6 @@
 // gridsph compare [CASE.toml] [options]: the case in several precision modes, double first as
 // the reference; elapsed times and deviations of the surge front -> OUT/compare.csv, report.md
-// (see sim/compare_run.hpp), and with --plots the figures of scripts/plot_compare.py.
+// (see run/compare_run.hpp), and with --plots the figures of scripts/plot_compare.py.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -9,8 +9,8 @@
 
 #include "case/input_error.hpp"
 #include "commands.hpp"
-#include "sim/compare_run.hpp"
-#include "sim/run_loop.hpp"
+#include "run/compare_run.hpp"
+#include "run/run_loop.hpp"
 
 namespace fs = std::filesystem;
 

@@ -6,7 +6,7 @@
 #include "case/case_reader.hpp"
 #include "case/input_error.hpp"
 #include "commands.hpp"
-#include "sim/run_loop.hpp"
+#include "run/run_loop.hpp"
 
 namespace gridsph::app {
 

@@ -5,7 +5,7 @@
 
 #include "case/input_error.hpp"
 #include "commands.hpp"
-#include "sim/solver.hpp"
+#include "model/solver.hpp"
 
 namespace gridsph::app {
 int g_exit_code = 0;

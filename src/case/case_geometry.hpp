@@ -3,7 +3,7 @@
 // and the particle builder (which generates it), so both count particles the same way.
 #include <cstddef>
 
-#include "sim/case_config.hpp"
+#include "model/case_config.hpp"
 
 namespace gridsph {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/case_config.hpp"
+#include "model/case_config.hpp"
 
 namespace gridsph {
 

@@ -4,8 +4,8 @@
 #include <cstddef>
 
 #include "case/case_geometry.hpp"
-#include "sim/case_config.hpp"
-#include "sim/solver_setup.hpp"
+#include "model/case_config.hpp"
+#include "model/solver_setup.hpp"
 
 namespace gridsph {
 

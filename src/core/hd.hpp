@@ -16,6 +16,13 @@ GRIDSPH_HD float gsqrt(float x) { return sqrtf(x); }
 GRIDSPH_HD double gsqrt(double x) { return sqrt(x); }
 GRIDSPH_HD float gfloor(float x) { return floorf(x); }
 GRIDSPH_HD double gfloor(double x) { return floor(x); }
+GRIDSPH_HD bool gisfinite(double x) {
+#if defined(__CUDA_ARCH__)
+  return ::isfinite(x);
+#else
+  return std::isfinite(x);
+#endif
+}
 template <class T>
 GRIDSPH_HD T gmin(T a, T b) { return b < a ? b : a; }
 template <class T>

@@ -178,12 +178,4 @@ struct GridFloatPolicy : CellRelativePolicy<float, double> {
   static constexpr int cpu_lanes = 8;
 };
 
-// One list of every policy: explicit instantiations and the run-time switch expand it, so adding a
-// policy touches this list and nothing else.
-#define GRIDSPH_FOR_EACH_POLICY(X) \
-  X(DoublePolicy)                  \
-  X(SinglePolicy)                  \
-  X(GridPolicy)                    \
-  X(GridFloatPolicy)
-
 }  // namespace gridsph

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "sim/solver.hpp"
+#include "model/solver.hpp"
 
 namespace gridsph {
 

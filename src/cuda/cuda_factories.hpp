@@ -3,7 +3,7 @@
 // instantiated in its own cuda_solver_<policy>.cu, so the four policies compile in parallel.
 #include <memory>
 
-#include "sim/solver.hpp"
+#include "model/solver.hpp"
 
 namespace gridsph::cuda_detail {
 

@@ -6,21 +6,11 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
-#include "core/precision.hpp"
+#include "core/policy_list.hpp"
 #include "cuda/cuda_factories.hpp"
+#include "model/precision_names.hpp"
 
 namespace gridsph {
-namespace {
-// The names of GRIDSPH_FOR_EACH_POLICY, "double, single, grid, gridf" (this library does not link
-// gridsph_lib, where precision_names() lives).
-std::string policy_names() {
-  std::string s;
-#define GRIDSPH_CUDA_NAME(P) s += std::string(s.empty() ? "" : ", ") + P::name;
-  GRIDSPH_FOR_EACH_POLICY(GRIDSPH_CUDA_NAME)
-#undef GRIDSPH_CUDA_NAME
-  return s;
-}
-}  // namespace
 
 bool cuda_device_available(std::string* why) {
   int count = 0;
@@ -38,14 +28,21 @@ bool cuda_device_available(std::string* why) {
   return true;
 }
 
+std::string cuda_device_name() {
+  int dev = 0;
+  cudaDeviceProp prop{};
+  if (cudaGetDevice(&dev) != cudaSuccess || cudaGetDeviceProperties(&prop, dev) != cudaSuccess) {
+    cudaGetLastError();
+    return "unknown CUDA device";
+  }
+  return prop.name;
+}
+
 std::unique_ptr<Solver> make_cuda_solver(const SolverSetup& s, const std::string& precision) {
   // The precision is checked first, so a wrong name is reported as such on any machine.
-  bool known = false;
-#define GRIDSPH_CUDA_KNOWN(P) known = known || precision == P::name;
-  GRIDSPH_FOR_EACH_POLICY(GRIDSPH_CUDA_KNOWN)
-#undef GRIDSPH_CUDA_KNOWN
-  if (!known)
-    throw std::invalid_argument(fmt::format("unknown precision '{}' (expected {})", precision, policy_names()));
+  if (!is_precision_name(precision))
+    throw std::invalid_argument(
+        fmt::format("unknown precision '{}' (expected {})", precision, precision_names_text()));
   std::string why;
   if (!cuda_device_available(&why))
     throw BackendUnavailable(fmt::format("the cuda backend needs a CUDA device, and none is usable here: {}", why));
@@ -53,7 +50,7 @@ std::unique_ptr<Solver> make_cuda_solver(const SolverSetup& s, const std::string
   if (precision == P::name) return cuda_detail::make_cuda_solver_for<P>(s);
   GRIDSPH_FOR_EACH_POLICY(GRIDSPH_CUDA_CASE)
 #undef GRIDSPH_CUDA_CASE
-  throw std::invalid_argument(fmt::format("unknown precision '{}' (expected {})", precision, policy_names()));
+  throw std::invalid_argument(fmt::format("unknown precision '{}' (expected {})", precision, precision_names_text()));
 }
 
 }  // namespace gridsph

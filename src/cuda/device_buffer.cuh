@@ -29,6 +29,7 @@ namespace gridsph::cuda_detail {
 template <class T>
 class DeviceBuffer {
  public:
+  using value_type = T;
   DeviceBuffer() = default;
   explicit DeviceBuffer(size_t n) { resize(n); }
   ~DeviceBuffer() { release(); }

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/snapshot.hpp"
+#include "model/snapshot.hpp"
 
 namespace gridsph {
 

@@ -30,8 +30,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/case_config.hpp"
-#include "sim/snapshot.hpp"
+#include "model/case_config.hpp"
+#include "model/snapshot.hpp"
 
 namespace gridsph {
 

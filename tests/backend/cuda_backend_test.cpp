@@ -2,7 +2,7 @@
 // round-off, bit-identical repeats and resumes, the same failure messages. Every test that needs
 // a device skips with "no CUDA device: <reason>" where there is none; the one that checks the
 // error for a missing device runs only there.
-#if GRIDSPH_HAVE_CUDA
+
 
 #include <gtest/gtest.h>
 
@@ -263,4 +263,4 @@ TEST(CudaBackend, ReportsPhaseTimesAndStorage) {
   EXPECT_GT(gpu->bytes_per_particle(), cpu->bytes_per_particle() * 0.9);
 }
 
-#endif  // GRIDSPH_HAVE_CUDA
+

@@ -15,6 +15,7 @@
 #include "core/interaction.hpp"
 #include "core/precision.hpp"
 #include "cpu/cell_sort.hpp"
+#include "core/policy_list.hpp"
 #include "cpu/half_stencil.hpp"
 
 using namespace gridsph;

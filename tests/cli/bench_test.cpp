@@ -12,7 +12,7 @@
 #include "case/builtin_cases.hpp"
 #include "case/case_reader.hpp"
 #include "case/particle_builder.hpp"
-#include "sim/bench_runner.hpp"
+#include "run/bench_runner.hpp"
 
 namespace gridsph {
 namespace {

@@ -13,8 +13,8 @@
 
 #include "case/builtin_cases.hpp"
 #include "case/case_reader.hpp"
-#include "sim/compare_metrics.hpp"
-#include "sim/compare_run.hpp"
+#include "measure/compare_metrics.hpp"
+#include "run/compare_run.hpp"
 
 namespace fs = std::filesystem;
 

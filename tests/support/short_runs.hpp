@@ -6,8 +6,9 @@
 
 #include "case/case_reader.hpp"
 #include "case/particle_builder.hpp"
-#include "sim/snapshot.hpp"
-#include "sim/solver.hpp"
+#include "model/snapshot.hpp"
+#include "model/solver.hpp"
+#include "run/make_solver.hpp"
 
 namespace gridsph::testing {
 

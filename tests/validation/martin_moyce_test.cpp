@@ -16,7 +16,7 @@
 
 #include "case/case_reader.hpp"
 #include "io/csv_writer.hpp"
-#include "sim/run_loop.hpp"
+#include "run/run_loop.hpp"
 
 using namespace gridsph;
 

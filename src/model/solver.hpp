@@ -1,14 +1,14 @@
 #pragma once
 // The one interface the run loop sees. A Solver is one backend (cpu, cuda) x one precision
-// policy x one dimension, made by make_solver(); the loop drives it through the steps of the
-// paper's Fig. 1 and never sees a policy type.
+// policy x one dimension, made by make_solver() (run/make_solver.hpp); the loop drives it through
+// the steps of the paper's Fig. 1 and never sees a policy type. Backends implement it through
+// SolverBase (particles/solver_base.hpp).
 #include <iosfwd>
 #include <stdexcept>
-#include <memory>
 #include <string>
 
-#include "sim/snapshot.hpp"
-#include "sim/solver_setup.hpp"
+#include "model/snapshot.hpp"
+#include "model/solver_setup.hpp"
 
 namespace gridsph {
 
@@ -59,17 +59,9 @@ struct SolverError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// backend: "cpu" or "cuda"; precision: "double", "single", "grid", "gridf".
-// Throws std::invalid_argument for an unknown name and BackendUnavailable for cuda without a
-// CUDA build or without a device.
-std::unique_ptr<Solver> make_solver(const SolverSetup& setup, const std::string& backend,
-                                    const std::string& precision);
-
+// Thrown where a backend cannot run here (cuda without a CUDA build or without a device).
 struct BackendUnavailable : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-
-// Names accepted by make_solver, for messages and --help.
-const char* precision_names();  // "double, single, grid, gridf"
 
 }  // namespace gridsph

@@ -1,4 +1,4 @@
-#include "sim/bench_runner.hpp"
+#include "run/bench_runner.hpp"
 
 #include <omp.h>
 

@@ -1,4 +1,4 @@
-#include "sim/compare_run.hpp"
+#include "run/compare_run.hpp"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,7 @@
 #include "case/input_error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
-#include "sim/run_loop.hpp"
+#include "run/run_loop.hpp"
 
 namespace fs = std::filesystem;
 

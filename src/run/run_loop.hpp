@@ -3,7 +3,7 @@
 // output times, frames, gauges, progress, interruption, checkpoints and run.json.
 #include <string>
 
-#include "sim/case_config.hpp"
+#include "model/case_config.hpp"
 
 namespace gridsph {
 

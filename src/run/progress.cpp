@@ -1,4 +1,4 @@
-#include "sim/progress.hpp"
+#include "run/progress.hpp"
 
 #include <cstdio>
 #include <fmt/format.h>

@@ -4,7 +4,7 @@
 // same instants bit for bit, and the step before each is shortened to land on it.
 #include <cmath>
 
-#include "sim/case_config.hpp"
+#include "model/case_config.hpp"
 
 namespace gridsph {
 

@@ -1,4 +1,4 @@
-#include "sim/run_loop.hpp"
+#include "run/run_loop.hpp"
 
 #include <unistd.h>
 
@@ -19,9 +19,10 @@
 #include "io/csv_writer.hpp"
 #include "io/vtk_writer.hpp"
 #include "measure/gauges.hpp"
-#include "sim/output_schedule.hpp"
-#include "sim/progress.hpp"
-#include "sim/solver.hpp"
+#include "run/output_schedule.hpp"
+#include "run/progress.hpp"
+#include "model/solver.hpp"
+#include "run/make_solver.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "sim/compare_metrics.hpp"
+#include "measure/compare_metrics.hpp"
 
 #include <fmt/format.h>
 

@@ -9,8 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sim/case_config.hpp"
-#include "sim/solver.hpp"
+#include "model/case_config.hpp"
+#include "model/solver.hpp"
+#include "run/make_solver.hpp"
 
 namespace gridsph {
 

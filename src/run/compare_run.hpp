@@ -10,7 +10,7 @@
 //   mode, backend, particles (fluid + boundary), steps, elapsed_s (the simulation loop's wall
 //   time, RunResult::wall_loop_s, the paper's "elapsed time"; median over the repeats),
 //   particle_steps_per_s (steps * particles / elapsed_s), mse, mse_pre_impact, max_abs_dev
-//   (see sim/compare_metrics.hpp), then elapsed_total_s (median whole run, setup and output
+//   (see measure/compare_metrics.hpp), then elapsed_total_s (median whole run, setup and output
 //   included), ratio_to_double (elapsed_s / elapsed_s of double), speedup_vs_double (its
 //   inverse), mse_H, mse_ekin_rel, mse_xcom, n_times, n_pre_impact, t_impact, elapsed_min_s,
 //   elapsed_max_s, repeats, fluid, boundary, threads, status (completed | failed | interrupted,
@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/case_config.hpp"
-#include "sim/compare_metrics.hpp"
+#include "model/case_config.hpp"
+#include "measure/compare_metrics.hpp"
 
 namespace gridsph {
 

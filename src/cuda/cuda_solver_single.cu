@@ -1,6 +1,0 @@
-// The CUDA solver for the single policy (dimensions 1, 2, 3).
-#include "cuda/cuda_solver_impl.cuh"
-
-namespace gridsph::cuda_detail {
-template std::unique_ptr<Solver> make_cuda_solver_for<SinglePolicy>(const SolverSetup&);
-}  // namespace gridsph::cuda_detail

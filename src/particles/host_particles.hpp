@@ -1,0 +1,214 @@
+#pragma once
+// Host storage of one run's particles in a policy's own types: the CPU backend's live arrays and
+// every other backend's staging copy, so that the initial conversion, snapshots, checkpoints and
+// the boundary sort are written once, here. Laid out by the field list (particle_arrays.hpp).
+#include <cstdint>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/grid_frame.hpp"
+#include "core/particle_view.hpp"
+#include "core/precision.hpp"
+#include "model/snapshot.hpp"
+#include "model/solver.hpp"
+#include "model/solver_setup.hpp"
+#include "particles/particle_arrays.hpp"
+
+namespace gridsph {
+
+template <int D>
+GridFrame<D> make_frame(const SolverSetup& s) {
+  GridFrame<D> g;
+  for (int d = 0; d < D; ++d) {
+    g.origin[d] = s.grid_origin[d];
+    g.n[d] = s.ncell[d];
+  }
+  g.cell_size = s.cell_size;
+  g.inv_cell_size = 1.0 / s.cell_size;
+  return g;
+}
+
+// "x, y, z" of a position, for messages.
+template <int D>
+std::string format_position(const Vec<D, double>& xd) {
+  std::string where;
+  for (int d = 0; d < D; ++d) where += fmt::format("{}{:.6g}", d ? ", " : "", xd[d]);
+  return where;
+}
+
+template <class P, int D>
+struct HostParticles {
+  using Real = typename P::Real;
+  using Vel = typename P::Vel;
+  using Coord = typename P::Coord;
+  using Fluid = FluidArrays<P, D, HostVector>;
+  using Boundary = BoundaryArrays<P, D, HostVector>;
+
+  Fluid f;
+  Boundary b;  // fixed, sorted by cell once
+
+  size_t nf() const { return f.size(); }
+  size_t nb() const { return b.size(); }
+  FluidView<P, D> fluid_view() const { return f.view(); }
+  BoundaryView<P, D> boundary_view() const { return b.view(); }
+
+  // Initial state from the setup: positions through the policy's from_double, velocities cast,
+  // ids in input order (fluid 0 .. n-1, boundary n .. n+m-1).
+  void init(const SolverSetup& s, const GridFrame<D>& g) {
+    const size_t n = s.n_fluid(), m = s.n_boundary();
+    resize_fields(f, n);
+    resize_fields(b, m);
+    const auto fv = fluid_view();
+    for (size_t i = 0; i < n; ++i) {
+      Vec<D, double> xd;
+      for (int d = 0; d < D; ++d) xd[d] = s.fluid_pos[i * D + d];
+      P::template store<D>(fv.x, fv.cell, int(i), P::template from_double<D>(xd, g));
+      for (int d = 0; d < D; ++d) {
+        fv.v[d][i] = s.fluid_vel.empty() ? Vel(0) : Vel(s.fluid_vel[i * D + d]);
+        fv.a[d][i] = Real(0);
+      }
+      fv.rho[i] = Real(s.physics.rho0);
+      fv.p[i] = Real(0);
+      fv.dtc[i] = Real(0);
+      fv.lin[i] = 0;
+      fv.id[i] = uint32_t(i);
+    }
+    const auto bv = boundary_view();
+    for (size_t i = 0; i < m; ++i) {
+      Vec<D, double> xd;
+      for (int d = 0; d < D; ++d) xd[d] = s.boundary_pos[i * D + d];
+      P::template store<D>(bv.x, bv.cell, int(i), P::template from_double<D>(xd, g));
+      bv.lin[i] = 0;
+      bv.id[i] = uint32_t(n + i);
+    }
+  }
+
+  void fill_snapshot(Snapshot& out, const GridFrame<D>& g, double rho0) const {
+    const size_t n = nf(), m = nb();
+    out.dim = D;
+    out.n_fluid = n;
+    out.n_boundary = m;
+    out.pos.assign(3 * (n + m), 0.0);
+    out.vel.assign(3 * (n + m), 0.0);
+    out.rho.assign(n + m, rho0);
+    out.p.assign(n + m, 0.0);
+    out.id.resize(n + m);
+    out.type.assign(n + m, 0);
+    const auto fv = fluid_view();
+    for (size_t i = 0; i < n; ++i) {
+      const size_t k = fv.id[i];
+      const auto xd = P::to_double(P::template load<D>(fv.x, fv.cell, int(i)), g);
+      for (int d = 0; d < D; ++d) {
+        out.pos[3 * k + d] = xd[d];
+        out.vel[3 * k + d] = double(fv.v[d][i]);
+      }
+      out.rho[k] = double(fv.rho[i]);
+      out.p[k] = double(fv.p[i]);
+      out.id[k] = uint32_t(k);
+    }
+    const auto bv = boundary_view();
+    for (size_t i = 0; i < m; ++i) {
+      const size_t k = bv.id[i];
+      const auto xd = P::to_double(P::template load<D>(bv.x, bv.cell, int(i)), g);
+      for (int d = 0; d < D; ++d) out.pos[3 * k + d] = xd[d];
+      out.id[k] = uint32_t(k);
+      out.type[k] = 1;
+    }
+  }
+
+  // Bins the fixed boundary particles and sorts them by cell, once per run, for every backend:
+  // a stable counting sort, so the order is the unique stable one. Fills start (cell_count + 1
+  // entries: cell c holds [start[c], start[c + 1])). A particle outside the domain throws.
+  void sort_boundary(const GridFrame<D>& g, std::vector<int32_t>& start) {
+    const size_t m = nb();
+    const size_t ncells = size_t(g.cell_count());
+    const auto bv = boundary_view();
+    for (size_t i = 0; i < m; ++i) {
+      const auto pos = P::template load<D>(bv.x, bv.cell, int(i));
+      const auto c = P::cell_of(pos, g);
+      if (!g.inside(c))
+        throw SolverError(fmt::format("boundary particle {} left the domain at ({})", bv.id[i],
+                                      format_position<D>(P::to_double(pos, g))));
+      bv.lin[i] = g.linear(c);
+    }
+    start.assign(ncells + 1, 0);
+    for (size_t i = 0; i < m; ++i) ++start[size_t(bv.lin[i]) + 1];
+    for (size_t c = 0; c < ncells; ++c) start[c + 1] += start[c];
+    std::vector<int32_t> cursor(start.begin(), start.end() - 1), perm(m);
+    for (size_t i = 0; i < m; ++i) perm[size_t(cursor[size_t(bv.lin[i])]++)] = int32_t(i);
+    Boundary sorted;
+    resize_fields(sorted, m);
+    Boundary::visit(
+        [&](auto, auto& dst, auto& src) {
+          for (size_t k = 0; k < m; ++k) dst[k] = src[size_t(perm[k])];
+        },
+        sorted, b);
+    b = std::move(sorted);
+  }
+
+  // ---- exact state: every saved field of the list, each as a length and its raw values ---------
+  template <class T>
+  static void put(std::ostream& o, const std::vector<T>& vec) {
+    const uint64_t n = vec.size();
+    o.write(reinterpret_cast<const char*>(&n), sizeof n);
+    o.write(reinterpret_cast<const char*>(vec.data()), std::streamsize(n * sizeof(T)));
+  }
+  template <class T>
+  static void get(std::istream& in, std::vector<T>& vec, const char* name) {
+    uint64_t n = 0;
+    in.read(reinterpret_cast<char*>(&n), sizeof n);
+    if (!in || n > (uint64_t(1) << 34))
+      throw std::runtime_error(fmt::format("checkpoint: corrupt length of the array '{}'", name));
+    vec.resize(n);
+    in.read(reinterpret_cast<char*>(vec.data()), std::streamsize(n * sizeof(T)));
+    if (!in) throw std::runtime_error(fmt::format("checkpoint: truncated in the array '{}'", name));
+  }
+  void save(std::ostream& o) const {
+    auto put_saved = [&o](auto tag, const auto& vec) {
+      if (tag.flags & kSaved) put(o, vec);
+    };
+    Fluid::visit(put_saved, f);
+    Boundary::visit(put_saved, b);
+  }
+  // Reads what save wrote; every array of a set must have the same length and the counts must be
+  // the case's.
+  void load(std::istream& in) {
+    const size_t n = nf(), m = nb();
+    Fluid lf;
+    Boundary lb;
+    size_t bad_n = 0;
+    auto get_saved = [&in](auto tag, auto& vec) {
+      if (tag.flags & kSaved) get(in, vec, tag.name);
+    };
+    Fluid::visit(get_saved, lf);
+    Boundary::visit(get_saved, lb);
+    auto check = [&bad_n](size_t want) {
+      return [&bad_n, want](auto tag, const auto& vec) {
+        if ((tag.flags & kSaved) && vec.size() != want) ++bad_n;
+      };
+    };
+    Fluid::visit(check(n), lf);
+    Boundary::visit(check(m), lb);
+    if (bad_n)
+      throw std::runtime_error(fmt::format(
+          "checkpoint: {} arrays do not hold the case's {} fluid and {} boundary particles in this precision mode",
+          bad_n, n, m));
+    f = std::move(lf);
+    b = std::move(lb);
+  }
+
+  // Bytes of the stored fields per particle, with the two cell tables spread over all particles.
+  double bytes_per_particle(size_t cells) const {
+    const double total = Fluid::bytes_per_particle() * double(nf()) + Boundary::bytes_per_particle() * double(nb()) +
+                         8.0 * double(cells + 1);
+    return total / double(nf() + nb());
+  }
+};
+
+}  // namespace gridsph

@@ -1,0 +1,143 @@
+#pragma once
+// SolverBase<P, D>: what every backend's solver shares, written once (model: HOOMD-blue's
+// PotentialPair, whose GPU subclass overrides only the compute). It owns the run's constants, the
+// cell grid, the host copy of the particles (HostParticles: the CPU backend's live storage, the
+// other backends' staging copy), the boundary's cell table, the phase clock, and it implements the
+// Solver interface: the order of a step (Fig. 1), snapshots, checkpoints, failure reports and byte
+// counts. A backend supplies only the sort, density, forces and integration of a step, the
+// transfers between its own arrays and the host copy, and the bytes it holds beyond them.
+#include <cmath>
+#include <istream>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/constants.hpp"
+#include "core/grid_frame.hpp"
+#include "core/precision.hpp"
+#include "model/solver.hpp"
+#include "particles/host_particles.hpp"
+#include "particles/phase_clock.hpp"
+
+namespace gridsph {
+
+// What the force pass reports back to the step.
+struct ForceSummary {
+  double dt_min = 1e300;  // smallest per-particle time-step bound (before the Courant factor)
+  int non_finite = 0;     // particles with a non-finite density, acceleration or bound
+};
+
+template <class P, int D>
+class SolverBase : public Solver {
+ public:
+  using Real = typename P::Real;
+  using Vel = typename P::Vel;
+  using Coord = typename P::Coord;
+
+  SolverBase(const SolverSetup& s, std::unique_ptr<PhaseClock> clock)
+      : g_(make_frame<D>(s)),
+        k_(Constants<Real, D>::make(s.physics)),
+        rho0_(s.physics.rho0),
+        ncells_(int(g_.cell_count())),
+        clock_(std::move(clock)) {
+    hp_.init(s, g_);
+    hp_.sort_boundary(g_, bstart_);  // boundary particles never move: sorted once
+  }
+
+  std::string precision() const final { return P::name; }
+  int dim() const final { return D; }
+  size_t n_fluid() const final { return hp_.nf(); }
+  size_t n_boundary() const final { return hp_.nb(); }
+
+  // NNPS, density (6), EOS (14), kick (1/2), momentum (7) and external forces.
+  double begin_step(double dt_prev) final {
+    clock_->start();
+    sort();
+    clock_->mark(Phase::search);
+    density(dt_prev);
+    clock_->mark(Phase::density);
+    const ForceSummary r = forces();
+    clock_->mark(Phase::forces);
+    if (r.non_finite) report_non_finite();
+    return double(k_.courant) * r.dt_min;
+  }
+  // Kick (2/2) and drift.
+  void end_step(double dt) final {
+    clock_->start();
+    integrate(dt);
+    clock_->mark(Phase::integrate);
+  }
+
+  void snapshot(Snapshot& out) const final {
+    pull(kSnapshot);
+    hp_.fill_snapshot(out, g_, rho0_);
+  }
+  void save_state(std::ostream& out) const final {
+    pull(kSaved);
+    hp_.save(out);
+  }
+  void load_state(std::istream& in) final {
+    hp_.load(in);
+    push();
+  }
+
+  PhaseTimes times() const final { return clock_->totals(); }
+  void reset_times() final { clock_->reset(); }
+  double bytes_per_particle() const final {
+    return hp_.bytes_per_particle(size_t(ncells_)) + scratch_bytes() / double(hp_.nf() + hp_.nb());
+  }
+
+ protected:
+  // ---- the backend's parts --------------------------------------------------------------------
+  // Bins the fluid particles by cell and reorders them (a particle outside the domain:
+  // report_outside with its index before the reorder).
+  virtual void sort() = 0;
+  // Summation density, EOS, and the first half kick with dt_prev (none when dt_prev is 0).
+  virtual void density(double dt_prev) = 0;
+  // Momentum equation, wall force, gravity, per-particle time-step bound.
+  virtual ForceSummary forces() = 0;
+  // Second half kick and drift with dt.
+  virtual void integrate(double dt) = 0;
+  // hp_ <- the backend's arrays: the fluid fields with any of the flags (a CPU backend, whose live
+  // arrays are hp_, does nothing).
+  virtual void pull(unsigned flags) const = 0;
+  // The backend's arrays <- hp_, every field (after a checkpoint was loaded into hp_).
+  virtual void push() = 0;
+  // Bytes the backend holds beyond hp_'s layout (scratch, shadow copies, library temporaries).
+  virtual double scratch_bytes() const = 0;
+
+  // ---- shared failure reports -----------------------------------------------------------------
+  // Fluid particle i (an index into the backend's arrays, which pull copies to hp_ in order) left
+  // the domain.
+  [[noreturn]] void report_outside(int i) const {
+    pull(kSnapshot);
+    const auto fv = hp_.fluid_view();
+    const auto xd = P::to_double(P::template load<D>(fv.x, fv.cell, i), g_);
+    throw SolverError(fmt::format("fluid particle {} left the domain at ({})", fv.id[i], format_position<D>(xd)));
+  }
+  [[noreturn]] void report_non_finite() const {
+    pull(kSaved);
+    const auto fv = hp_.fluid_view();
+    for (int i = 0; i < fv.n; ++i) {
+      bool ok = std::isfinite(double(fv.rho[i])) && std::isfinite(double(fv.dtc[i]));
+      for (int d = 0; d < D; ++d) ok = ok && std::isfinite(double(fv.a[d][i]));
+      if (!ok)
+        throw SolverError(fmt::format("fluid particle {} has a non-finite density or acceleration (density {})",
+                                      fv.id[i], double(fv.rho[i])));
+    }
+    throw SolverError("non-finite value in the force evaluation");
+  }
+
+  GridFrame<D> g_;
+  Constants<Real, D> k_;
+  double rho0_;
+  int ncells_;
+  mutable HostParticles<P, D> hp_;
+  std::vector<int32_t> bstart_;  // boundary cell table (ncells_ + 1)
+  std::unique_ptr<PhaseClock> clock_;
+};
+
+}  // namespace gridsph
