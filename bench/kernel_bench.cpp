@@ -105,8 +105,9 @@ BENCHMARK(BM_PairVector<GridFloatPolicy>);
 // One solver step on the built-in 2D dam break scaled to about 3000 particles, one thread.
 // Counters: seconds per step of each phase (from Solver::times()) and particle steps per second.
 void BM_SolverStep(benchmark::State& st, const char* precision) {
-  const CaseConfig base = read_case_string(default_case_toml(), "<builtin dam_break_2d>", {"run.threads=1"});
-  const CaseConfig cfg = scale_case_to_particles(base, 3000).cfg;
+  const CaseConfig cfg =
+      scale_case_to_particles(case_text_loader(default_case_toml(), "<builtin dam_break_2d>", {"run.threads=1"}), 3000)
+          .cfg;
   const SolverSetup setup = build_setup(cfg);
   auto solver = make_solver(setup, "cpu", precision);
   double dt = 0;

@@ -4,8 +4,10 @@
 #include <sstream>
 
 #include "case/case_reader.hpp"
+#include "case/reference_cases.hpp"
 #include "case/input_error.hpp"
 #include "commands.hpp"
+#include "model/precision_names.hpp"
 #include "run/bench_runner.hpp"
 
 namespace gridsph::app {
@@ -21,7 +23,7 @@ struct BenchArgs {
 
 std::vector<std::string> split_modes(const std::string& s) {
   if (s.empty()) return {};
-  if (s == "all") return {"double", "single", "grid", "gridf"};
+  if (s == "all") return precision_names();
   std::vector<std::string> out;
   std::stringstream ss(s);
   for (std::string m; std::getline(ss, m, ',');)
@@ -51,15 +53,15 @@ void add_bench_command(CLI::App& app) {
     if (a->h_factor > 0) sets.push_back(fmt::format("resolution.h_factor={:.17g}", a->h_factor));
     if (!a->backend.empty()) sets.push_back("run.backend=\"" + a->backend + "\"");
     if (a->threads >= 0) sets.push_back(fmt::format("run.threads={}", a->threads));
-    CaseConfig cfg;
+    CaseLoader load;
     if (!a->reference.empty()) {
       if (!a->case_path.empty())
         throw InputError(a->case_path, 0, "--reference", a->reference, "give either a case file or --reference");
-      const CaseConfig ref = reference_case(a->reference);
-      cfg = read_case_string(write_case_toml(ref), ref.source, sets);
+      load = case_text_loader(reference_case_toml(a->reference), "<reference " + a->reference + ">", sets);
     } else {
-      cfg = load_case(a->case_path, sets);
+      load = case_loader(a->case_path, sets);
     }
+    CaseConfig cfg = load({});
     if (a->steps == 0 || a->steps < -1) throw std::invalid_argument("--steps must be at least 1");
     if (a->warmup < -1) throw std::invalid_argument("--warmup must not be negative");
 
@@ -69,7 +71,7 @@ void add_bench_command(CLI::App& app) {
     opt.warmup = a->warmup;
     int builds = 0;
     if (a->particles > 0) {
-      ScaledCase sc = scale_case_to_particles(cfg, a->particles);
+      ScaledCase sc = scale_case_to_particles(load, a->particles);
       cfg = sc.cfg;
       builds = sc.builds;
     }

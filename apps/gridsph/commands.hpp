@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "case/case_reader.hpp"
 #include "model/case_config.hpp"
 
 namespace gridsph::app {
@@ -16,6 +17,8 @@ void add_bench_command(CLI::App& app);
 
 // Loads a case (the built-in 2D dam break when path is empty) with --set overrides applied.
 CaseConfig load_case(const std::string& path, const std::vector<std::string>& sets);
+// The same as a loader that can read it again with more overrides.
+CaseLoader case_loader(const std::string& path, const std::vector<std::string>& sets);
 
 // Exit code a command asks main() to return.
 extern int g_exit_code;

@@ -15,6 +15,7 @@
 #include "case/case_overrides.hpp"
 #include "case/case_schema.hpp"
 #include "case/toml_context.hpp"
+#include "model/precision_names.hpp"
 
 namespace gridsph {
 
@@ -191,8 +192,7 @@ void read_time(const View& s, TimeSpec& t) {
 
 void read_run(const View& s, RunSpec& r) {
   r.precision = s.string("precision", r.precision);
-  s.check(r.precision == "double" || r.precision == "single" || r.precision == "grid" || r.precision == "gridf",
-          "precision", "must be \"double\", \"single\", \"grid\" or \"gridf\"");
+  s.check(is_precision_name(r.precision), "precision", "must be " + precision_names_text(true));
   r.backend = s.string("backend", r.backend);
   s.check(r.backend == "cpu" || r.backend == "cuda", "backend", "must be \"cpu\" or \"cuda\"");
   r.threads = s.integer("threads", r.threads);
@@ -336,6 +336,24 @@ CaseConfig read_case_file(const std::string& path, const std::vector<std::string
   std::ostringstream ss;
   ss << in.rdbuf();
   return read_case_string(ss.str(), path, sets);
+}
+
+namespace {
+std::vector<std::string> joined(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  std::vector<std::string> r = a;
+  r.insert(r.end(), b.begin(), b.end());
+  return r;
+}
+}  // namespace
+
+CaseLoader case_file_loader(const std::string& path, const std::vector<std::string>& sets) {
+  return [path, sets](const std::vector<std::string>& extra) { return read_case_file(path, joined(sets, extra)); };
+}
+
+CaseLoader case_text_loader(const std::string& text, const std::string& source, const std::vector<std::string>& sets) {
+  return [text, source, sets](const std::vector<std::string>& extra) {
+    return read_case_string(text, source, joined(sets, extra));
+  };
 }
 
 }  // namespace gridsph

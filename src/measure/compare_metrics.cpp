@@ -20,11 +20,6 @@ double pair_dev(double a, double b) {
   return a - b;
 }
 
-int column(const CsvTable& t, const std::string& name) {
-  for (size_t i = 0; i < t.header.size(); ++i)
-    if (t.header[i] == name) return int(i);
-  return -1;
-}
 
 std::vector<double> scaled(const std::vector<double>& v, double s) {
   std::vector<double> r(v.size());
@@ -68,21 +63,6 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-GaugeSeries gauge_series(const CsvTable& table, const std::string& source) {
-  const int it = column(table, "t"), iz = column(table, "Z");
-  if (it < 0 || iz < 0) throw std::runtime_error(fmt::format("{}: no t or Z column", source));
-  const int ih = column(table, "H"), ie = column(table, "E_kin"), ix = column(table, "x_com");
-  GaugeSeries g;
-  for (const auto& row : table.rows) {
-    g.t.push_back(row[size_t(it)]);
-    g.Z.push_back(row[size_t(iz)]);
-    if (ih >= 0) g.H.push_back(row[size_t(ih)]);
-    if (ie >= 0) g.E_kin.push_back(row[size_t(ie)]);
-    if (ix >= 0) g.x_com.push_back(row[size_t(ix)]);
-  }
-  return g;
 }
 
 DeviationMetrics compare_series(const GaugeSeries& mode, const GaugeSeries& ref, double a, double z_impact) {

@@ -26,7 +26,6 @@
 #include <string>
 #include <vector>
 
-#include "io/csv_writer.hpp"
 
 namespace gridsph {
 
@@ -39,12 +38,11 @@ size_t impact_index(const std::vector<double>& z_ref, double z_impact, size_t be
 // Median (mean of the two middle values for an even count); NaN for an empty vector.
 double median(std::vector<double> v);
 
-// The gauge columns the comparison uses, from a gauges.csv table. Missing optional columns
-// (h_column/H, E_kin, x_com) are left empty; t and Z are required (std::runtime_error if absent).
+// The gauge columns the comparison uses, as time series (read from gauges.csv by the compare
+// driver). Missing optional series (H, E_kin, x_com) are empty.
 struct GaugeSeries {
   std::vector<double> t, Z, H, E_kin, x_com;
 };
-GaugeSeries gauge_series(const CsvTable& table, const std::string& source = "gauges.csv");
 
 struct DeviationMetrics {
   double mse = 0, mse_pre_impact = 0, max_abs_dev = 0;

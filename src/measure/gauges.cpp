@@ -102,6 +102,18 @@ double probe_pressure(const CellHash& grid, const Snapshot& s, const double* q, 
 
 }  // namespace
 
+GaugeContext make_gauge_context(const CaseConfig& cfg, const SolverSetup& setup) {
+  GaugeContext g;
+  g.dim = cfg.dim;
+  for (int d = 0; d < 3; ++d) g.origin[d] = cfg.origin[d];
+  g.h = setup.physics.h;
+  g.dx = cfg.dx;
+  g.mass = setup.physics.mass;
+  const double* gr = setup.physics.gravity;
+  g.g = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
+  return g;
+}
+
 std::vector<std::string> gauge_columns(const GaugeSpec& spec, int dim) {
   std::vector<std::string> c = {"t", "T", "x_front", "Z", "h_column", "H"};
   for (const auto& p : spec.probes) c.push_back("p_" + p.name);

@@ -32,6 +32,7 @@
 
 #include "model/case_config.hpp"
 #include "model/snapshot.hpp"
+#include "model/solver_setup.hpp"
 
 namespace gridsph {
 
@@ -43,6 +44,9 @@ struct GaugeContext {
   double mass = 0;               // mass of one fluid particle [kg, or kg/m^(3-D)]
   double g = 0;                  // |gravity| [m/s^2]
 };
+
+// The context of a case: its origin, dx, and h, mass and |g| as the particle builder derived them.
+GaugeContext make_gauge_context(const CaseConfig& cfg, const SolverSetup& setup);
 
 std::vector<std::string> gauge_columns(const GaugeSpec& spec, int dim);
 

@@ -57,20 +57,19 @@ int default_bench_warmup(double n) {
   return std::max(3, int(6e6 / n));  // 1e6: 6
 }
 
-ScaledCase scale_case_to_particles(const CaseConfig& cfg, double target, double tolerance) {
-  if (!(target > 0)) throw std::invalid_argument("--particles must be positive");
+ScaledCase scale_case_to_particles(const CaseLoader& load, double target, double tolerance) {
+  if (!(target > 0) || !std::isfinite(target))
+    throw std::invalid_argument(fmt::format("--particles must be a positive number (got {})", target));
   ScaledCase r;
-  r.cfg = cfg;
+  r.cfg = load({});
   size_t count = count_particles(r.cfg, &r.n_fluid, &r.n_boundary);
   r.builds = 1;
   for (int it = 0; it < 4; ++it) {
     if (std::abs(double(count) / target - 1.0) <= tolerance) break;
     const double dx_new = r.cfg.dx * std::pow(double(count) / target, 1.0 / r.cfg.dim);
-    CaseConfig c = r.cfg;
-    c.dx = dx_new;
-    // Through the reader again, so the new dx is validated (domain, memory) before any particle
-    // is generated; the source name stays the case's.
-    c = read_case_string(write_case_toml(c), cfg.source);
+    // Read again with the new dx, so it is validated (domain, memory) before any particle is
+    // generated, exactly as if the user had given --set resolution.dx.
+    const CaseConfig c = load({fmt::format("resolution.dx={:.17g}", dx_new)});
     size_t nf = 0, nb = 0;
     const size_t n = count_particles(c, &nf, &nb);
     ++r.builds;
@@ -85,44 +84,6 @@ ScaledCase scale_case_to_particles(const CaseConfig& cfg, double target, double 
     }
   }
   return r;
-}
-
-const char* reference_names() { return "dsph2d, dsph3d"; }
-
-CaseConfig reference_case(const std::string& name) {
-  // Start from the built-in case for every default (physics, time, run) and replace the layout.
-  CaseConfig c = read_case_string(default_case_toml(), "<builtin dam_break_2d>");
-  c.walls.clear();
-  c.gauges = GaugeSpec{};
-  c.origin = {0, 0, 0};
-  c.h_factor = 1.414;  // DualSPHysics: h = coefh sqrt(dim) dp with coefh = 1 in 2D
-  TankSpec tank;
-  tank.layers = 1;  // DualSPHysics' dam breaks have one layer of boundary particles
-  tank.open_top = true;
-  if (name == "dsph2d") {
-    c.name = "reference_dsph2d";
-    c.source = "<reference dsph2d>";
-    c.dim = 2;
-    c.dx = 0.01;
-    c.fluid = {Box{{0, 0, 0}, {1.0, 2.0, 0}}};
-    tank.inner = Box{{0, 0, 0}, {4.0, 3.0, 0}};
-    c.domain = Box{{-0.1, -0.1, 0}, {4.1, 4.0, 0}};
-    c.physics.gravity = {0, -9.81, 0};
-  } else if (name == "dsph3d") {
-    c.name = "reference_dsph3d";
-    c.source = "<reference dsph3d>";
-    c.dim = 3;
-    c.dx = 0.0255;
-    c.h_factor = 1.414;  // kept at the 2D value so both references share h/dp
-    c.fluid = {Box{{0, 0, 0}, {1.0, 1.0, 2.0}}};
-    tank.inner = Box{{0, 0, 0}, {4.0, 1.0, 3.0}};
-    c.domain = Box{{-0.1, -0.1, -0.1}, {4.1, 1.1, 4.0}};
-    c.physics.gravity = {0, 0, -9.81};
-  } else {
-    throw std::invalid_argument(fmt::format("unknown reference '{}' (expected one of {})", name, reference_names()));
-  }
-  c.tank = tank;
-  return c;
 }
 
 std::vector<BenchResult> run_bench(const CaseConfig& cfg_in, const BenchOptions& opt) {

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "case/case_reader.hpp"
 #include "model/case_config.hpp"
 #include "model/solver.hpp"
 #include "run/make_solver.hpp"
@@ -37,19 +38,10 @@ struct ScaledCase {
   int builds = 0;  // build_setup calls the search made
 };
 
-// Scales cfg.dx so that fluid + boundary is within `tolerance` of `target` (dx_new = dx *
-// (count / target)^(1/dim), repeated up to 4 times). The geometry is unchanged.
-ScaledCase scale_case_to_particles(const CaseConfig& cfg, double target, double tolerance = 0.03);
-
-// Reference layouts of the DualSPHysics comparison, built in code (see docs/performance.md):
-//   "dsph2d": 1 m x 2 m water column in a 4 m x 3 m open tank, one boundary layer, dp = 0.01 m,
-//             h = 1.414 dp: 20,000 fluid + 1,002 boundary = 21,002 particles (DualSPHysics: 21,001).
-//   "dsph3d": 1 x 1 x 2 m column in a 4 x 1 x 3 m open tank, one boundary layer, dp = 0.0255 m,
-//             h = 1.414 dp: 118,638 fluid + 53,247 boundary = 171,885 particles (DualSPHysics 3D
-//             dam break: 171,496).
-// Throws std::invalid_argument for another name.
-CaseConfig reference_case(const std::string& name);
-const char* reference_names();  // "dsph2d, dsph3d"
+// Scales the case's dx so that fluid + boundary is within `tolerance` of `target` (dx_new = dx *
+// (count / target)^(1/dim), repeated up to 4 times), each try read through `load` with the extra
+// override resolution.dx. The geometry is unchanged.
+ScaledCase scale_case_to_particles(const CaseLoader& load, double target, double tolerance = 0.03);
 
 struct BenchResult {
   std::string case_name, precision, backend;

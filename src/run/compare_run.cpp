@@ -11,14 +11,13 @@
 #include "case/input_error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
+#include "model/precision_names.hpp"
 #include "run/run_loop.hpp"
 
 namespace fs = std::filesystem;
 
 namespace gridsph {
 namespace {
-
-const char* const kModes[] = {"double", "grid", "single", "gridf"};
 
 std::string num(double v) {
   if (std::isnan(v)) return "nan";
@@ -47,14 +46,27 @@ void prepare_compare_dir(const CompareOptions& opt) {
   fs::create_directories(dir);
 }
 
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return {};
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const std::exception&) {
-    return {};
+// The columns of a gauges.csv table that the comparison uses: t and Z are required (a
+// std::runtime_error names the file), H, E_kin and x_com are optional.
+int column(const CsvTable& t, const std::string& name) {
+  for (size_t i = 0; i < t.header.size(); ++i)
+    if (t.header[i] == name) return int(i);
+  return -1;
+}
+
+GaugeSeries gauge_series(const CsvTable& table, const std::string& source) {
+  const int it = column(table, "t"), iz = column(table, "Z");
+  if (it < 0 || iz < 0) throw std::runtime_error(fmt::format("{}: no t or Z column", source));
+  const int ih = column(table, "H"), ie = column(table, "E_kin"), ix = column(table, "x_com");
+  GaugeSeries g;
+  for (const auto& row : table.rows) {
+    g.t.push_back(row[size_t(it)]);
+    g.Z.push_back(row[size_t(iz)]);
+    if (ih >= 0) g.H.push_back(row[size_t(ih)]);
+    if (ie >= 0) g.E_kin.push_back(row[size_t(ie)]);
+    if (ix >= 0) g.x_com.push_back(row[size_t(ix)]);
   }
+  return g;
 }
 
 std::string fixed(double v, int digits) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : num(v); }
@@ -65,8 +77,8 @@ std::string sci(double v) { return std::isfinite(v) ? fmt::format("{:.3e}", v) :
 std::vector<std::string> compare_mode_order(const std::vector<std::string>& modes) {
   std::vector<std::string> out{"double"};
   for (const auto& m : modes) {
-    if (std::find(std::begin(kModes), std::end(kModes), m) == std::end(kModes))
-      throw InputError("--modes", 0, "--modes", m, "unknown mode (double | grid | single | gridf)");
+    if (!is_precision_name(m))
+      throw InputError("--modes", 0, "--modes", m, "unknown mode (expected " + precision_names_text() + ")");
     if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
   }
   return out;
@@ -215,19 +227,11 @@ CompareResult run_compare(const CaseConfig& cfg_in, const CompareOptions& opt) {
       row.total_s.push_back(rr.wall_total_s);
       if (k == 1) {
         row.steps = rr.steps;
-        const auto j = read_json(fs::path(ro.out_dir) / "run.json");
-        if (j.is_object()) {
-          if (j.contains("particles") && j["particles"].is_object()) {
-            row.fluid = j["particles"].value("fluid", size_t(0));
-            row.boundary = j["particles"].value("boundary", size_t(0));
-          }
-          row.backend = j.value("backend", cfg.run.backend);
-          row.threads = j.value("threads", cfg.run.threads);
-          row.status = j.value("status", rr.status);
-        } else {
-          row.backend = cfg.run.backend;
-          row.status = rr.status;
-        }
+        row.fluid = rr.fluid;
+        row.boundary = rr.boundary;
+        row.backend = rr.backend;
+        row.threads = rr.threads;
+        row.status = rr.status;
       } else if (rr.status != "completed" && row.status == "completed") {
         row.status = rr.status;
       }

@@ -8,21 +8,21 @@
 #include <csignal>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "case/case_reader.hpp"
-#include "case/input_error.hpp"
 #include "case/particle_builder.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
 #include "io/vtk_writer.hpp"
 #include "measure/gauges.hpp"
+#include "model/solver.hpp"
+#include "run/checkpoint_file.hpp"
+#include "run/make_solver.hpp"
+#include "run/output_folder.hpp"
 #include "run/output_schedule.hpp"
 #include "run/progress.hpp"
-#include "model/solver.hpp"
-#include "run/make_solver.hpp"
+#include "run/run_observer.hpp"
+#include "run/run_report.hpp"
 
 namespace fs = std::filesystem;
 
@@ -41,75 +41,185 @@ extern "C" void on_signal(int sig) {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-constexpr char kCheckpointMagic[8] = {'G', 'R', 'I', 'D', 'S', 'P', 'H', '1'};
+// The files a run writes while it goes: gauges.csv, the frames and frames.pvd. On a resumed run
+// they continue where the checkpoint left off (later rows and frames are dropped).
+class RunOutputs {
+ public:
+  RunOutputs(const fs::path& dir, const CaseConfig& cfg, const SolverSetup& setup)
+      : dir_(dir),
+        cfg_(cfg),
+        ctx_(make_gauge_context(cfg, setup)),
+        columns_(gauge_columns(cfg.gauges, cfg.dim)),
+        pvd_((dir / "frames.pvd").string()) {}
 
-// The loop's own state, saved with the solver's so a resumed run continues exactly.
-struct LoopState {
-  double t = 0;
-  double dt_prev = 0;
-  long long step = 0;
-  long long next_out = 0;  // index of the next output time
-  long long frames = 0;    // frames written
+  void start_new() { gauges_.open((dir_ / "gauges.csv").string(), columns_); }
+  void continue_after(double last_out) {
+    gauges_.open_append((dir_ / "gauges.csv").string(), columns_, last_out);
+    if (fs::exists(pvd_.path())) {
+      pvd_ = PvdWriter::load(pvd_.path());
+      pvd_.truncate_after(last_out);
+    }
+  }
+  // A frame of the snapshot (already taken) under frames/<name>.
+  void frame(const Snapshot& snap, const std::string& name) {
+    const auto t0 = Clock::now();
+    write_vtp((dir_ / "frames" / name).string(), snap);
+    pvd_.add(snap.t, "frames/" + name);
+    pvd_.write();
+    seconds_ += since(t0);
+  }
+  void gauges(const Snapshot& snap) {
+    const auto t0 = Clock::now();
+    gauges_.row(measure_gauges(snap, cfg_.gauges, ctx_));
+    seconds_ += since(t0);
+  }
+  double seconds() const { return seconds_; }
+  void add_seconds(double s) { seconds_ += s; }
+
+ private:
+  fs::path dir_;
+  const CaseConfig& cfg_;
+  GaugeContext ctx_;
+  std::vector<std::string> columns_;
+  CsvWriter gauges_;
+  PvdWriter pvd_;
+  double seconds_ = 0;
 };
 
-void write_checkpoint(const std::string& path, const Solver& s, const LoopState& ls) {
-  std::ostringstream o(std::ios::binary);
-  o.write(kCheckpointMagic, 8);
-  const std::string prec = s.precision();
-  const uint32_t len = uint32_t(prec.size()), dim = uint32_t(s.dim());
-  o.write(reinterpret_cast<const char*>(&len), 4);
-  o.write(prec.data(), len);
-  o.write(reinterpret_cast<const char*>(&dim), 4);
-  o.write(reinterpret_cast<const char*>(&ls), sizeof ls);
-  s.save_state(o);
-  write_file_atomic(path, o.str());
-}
+// The time loop of Fig. 1 from the state `ls` until t_end, an interruption or a failure.
+class TimeLoop {
+ public:
+  TimeLoop(const CaseConfig& cfg, const RunOptions& opt, Solver& solver, RunOutputs& out, LoopState& ls)
+      : cfg_(cfg), opt_(opt), solver_(solver), out_(out), ls_(ls), sched_(cfg.time),
+        checkpoint_((fs::path(opt.out_dir) / "checkpoint.bin").string()) {}
 
-LoopState read_checkpoint(const std::string& path, Solver& s) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "", "no checkpoint to resume from");
-  char magic[8];
-  in.read(magic, 8);
-  if (!in || std::string(magic, 8) != std::string(kCheckpointMagic, 8))
-    throw InputError(path, 0, "", "", "not a gridsph checkpoint");
-  uint32_t len = 0, dim = 0;
-  in.read(reinterpret_cast<char*>(&len), 4);
-  std::string prec(len, '\0');
-  in.read(prec.data(), len);
-  in.read(reinterpret_cast<char*>(&dim), 4);
-  if (prec != s.precision() || int(dim) != s.dim())
-    throw InputError(path, 0, "run.precision", prec,
-                     fmt::format("the checkpoint was written in {} precision, {}D; the case asks for {}, {}D",
-                                 prec, dim, s.precision(), s.dim()));
-  LoopState ls;
-  in.read(reinterpret_cast<char*>(&ls), sizeof ls);
-  try {
-    s.load_state(in);
-  } catch (const std::exception& e) {
-    throw InputError(path, 0, "", "", e.what());
+  RunResult run() {
+    RunResult res;
+    const long long step0 = ls_.step;
+    const size_t n_all = solver_.n_fluid() + solver_.n_boundary();
+    Progress progress(opt_.quiet, opt_.progress_tty && isatty(STDERR_FILENO), cfg_.time.t_end);
+    const double ci = cfg_.time.checkpoint_interval;
+    double next_checkpoint = ci > 0 ? (std::floor(ls_.t / ci) + 1) * ci : 0;
+    const auto t_loop = Clock::now();
+    double dt_first = 0;
+    try {
+      for (;;) {
+        // Periodic checkpoint, taken where an interrupt's would be (before begin_step).
+        if (ci > 0 && ls_.t >= next_checkpoint) {
+          checkpoint();
+          next_checkpoint = (std::floor(ls_.t / ci) + 1) * ci;
+        }
+        if (stop_requested(step0)) {
+          interrupt(res);
+          break;
+        }
+        // NNPS, density, EOS, kick (1/2), momentum, external forces: the state at t_n.
+        const double dt_stable = solver_.begin_step(ls_.dt_prev);
+        if (dt_first == 0) dt_first = dt_stable;
+        if (ls_.next_out < sched_.count() && ls_.t == sched_.time(ls_.next_out)) {
+          output(sched_.is_frame(ls_.next_out), fmt::format("frame_{:06d}.vtp", ls_.next_out), true);
+          ++ls_.next_out;
+        }
+        if (ls_.next_out >= sched_.count()) {
+          res.status = "completed";
+          res.exit_code = kExitCompleted;
+          break;
+        }
+        double dt = cfg_.time.dt > 0 ? cfg_.time.dt : dt_stable;
+        if (!(dt > 1e-6 * dt_first) || !std::isfinite(dt))
+          throw SolverError(fmt::format("the time step collapsed to {:.3g} s (from {:.3g} s)", dt, dt_first));
+        const double t_next = sched_.time(ls_.next_out);
+        bool land = false;
+        if (ls_.t + dt >= t_next) {
+          dt = t_next - ls_.t;  // shorten the step to land exactly on the output time
+          land = true;
+        }
+        solver_.end_step(dt);
+        ls_.t = land ? t_next : ls_.t + dt;
+        ls_.dt_prev = dt;
+        ++ls_.step;
+        progress.update(ls_.t, ls_.step - step0, double(n_all));
+        observe(step0, t_loop);
+      }
+    } catch (const SolverError& e) {
+      res.status = "failed";
+      res.exit_code = kExitFailed;
+      res.message = fmt::format("step {}, t = {:.9g} s: {}", ls_.step, ls_.t, e.what());
+    }
+    res.wall_loop_s = since(t_loop);
+    progress.finish();
+    if (res.status == "completed") checkpoint();
+    res.steps = ls_.step;
+    res.t = ls_.t;
+    // Counted over all particles, fluid and boundary, as DualSPHysics counts them.
+    res.particle_steps_per_s =
+        res.wall_loop_s > 0 ? double(ls_.step - step0) * double(n_all) / res.wall_loop_s : 0;
+    return res;
   }
-  return ls;
-}
 
-// Refuse to clobber a folder that holds something else than a gridsph run.
-void prepare_out_dir(const RunOptions& opt) {
-  const fs::path dir(opt.out_dir);
-  if (opt.resume) {
-    if (!fs::exists(dir / "checkpoint.bin"))
-      throw InputError(opt.out_dir, 0, "--resume", opt.out_dir, "the folder holds no checkpoint.bin");
-    return;
+ private:
+  bool stop_requested(long long step0) {
+    if (g_interrupt.load() > 0) return true;
+    if (opt_.max_steps >= 0 && ls_.step - step0 >= opt_.max_steps) return true;
+    return opt_.observer && opt_.observer->stop_requested();
   }
-  if (fs::exists(dir) && !fs::is_empty(dir)) {
-    if (!opt.overwrite)
-      throw InputError(opt.out_dir, 0, "--out", opt.out_dir,
-                       "the output folder exists and is not empty (use --overwrite to replace it)");
-    if (!fs::exists(dir / "case.toml") && !fs::exists(dir / "run.json"))
-      throw InputError(opt.out_dir, 0, "--out", opt.out_dir,
-                       "refusing to overwrite a folder that is not a gridsph output folder");
-    fs::remove_all(dir);
+
+  // Interrupted: checkpoint the state as it is before begin_step (begin_step is a pure function
+  // of it, so a resumed run continues bit for bit), then one more density/force pass for a
+  // consistent last frame (not an output time, so not in the gauges), and stop.
+  void interrupt(RunResult& res) {
+    checkpoint();
+    solver_.begin_step(ls_.dt_prev);
+    output(true, fmt::format("last_step_{:08d}.vtp", ls_.step), false);
+    res.status = "interrupted";
+    res.exit_code = kExitInterrupted;
+    res.message = fmt::format("interrupted at step {}, t = {:.9g} s; resume with: gridsph run --resume {}", ls_.step,
+                              ls_.t, opt_.out_dir);
   }
-  fs::create_directories(dir / "frames");
-}
+
+  void output(bool frame, const std::string& frame_name, bool gauges) {
+    const auto t0 = Clock::now();
+    solver_.snapshot(snap_);
+    snap_.t = ls_.t;
+    snap_.step = ls_.step;
+    out_.add_seconds(since(t0));
+    if (frame) {
+      out_.frame(snap_, frame_name);
+      ++ls_.frames;
+    }
+    if (gauges) out_.gauges(snap_);
+  }
+
+  void checkpoint() {
+    const auto t0 = Clock::now();
+    write_checkpoint(checkpoint_, solver_, ls_);
+    out_.add_seconds(since(t0));
+  }
+
+  // The live view: a snapshot when it asks for one (its own copy; the outputs are untouched),
+  // and a pause when the user asks for one.
+  void observe(long long step0, Clock::time_point t_loop) {
+    RunObserver* o = opt_.observer;
+    if (!o) return;
+    if (o->wants_snapshot(ls_.step)) {
+      solver_.snapshot(view_snap_);
+      view_snap_.t = ls_.t;
+      view_snap_.step = ls_.step;
+      const double el = since(t_loop);
+      o->on_snapshot(view_snap_, RunProgress{ls_.t, ls_.step, el > 0 ? double(ls_.step - step0) / el : 0, 0});
+    }
+    o->wait_while_paused();
+  }
+
+  const CaseConfig& cfg_;
+  const RunOptions& opt_;
+  Solver& solver_;
+  RunOutputs& out_;
+  LoopState& ls_;
+  const OutputSchedule sched_;
+  const std::string checkpoint_;
+  Snapshot snap_, view_snap_;
+};
 
 }  // namespace
 
@@ -120,185 +230,38 @@ void install_interrupt_handlers() {
 
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   const auto t_start = Clock::now();
-  prepare_out_dir(opt);
+  prepare_output_folder(opt.out_dir, opt.overwrite, opt.resume);
   const fs::path dir(opt.out_dir);
   if (!opt.resume) write_file_atomic((dir / "case.toml").string(), write_case_toml(cfg));
 
   const SolverSetup setup = build_setup(cfg);
   auto solver = make_solver(setup, cfg.run.backend, cfg.run.precision);
-  const OutputSchedule sched(cfg.time);
-
-  GaugeContext gctx;
-  gctx.dim = cfg.dim;
-  for (int d = 0; d < 3; ++d) gctx.origin[d] = cfg.origin[d];
-  gctx.h = setup.physics.h;
-  gctx.dx = cfg.dx;
-  gctx.mass = setup.physics.mass;
-  gctx.g = std::sqrt(setup.physics.gravity[0] * setup.physics.gravity[0] +
-                     setup.physics.gravity[1] * setup.physics.gravity[1] +
-                     setup.physics.gravity[2] * setup.physics.gravity[2]);
-  const auto columns = gauge_columns(cfg.gauges, cfg.dim);
-
+  RunOutputs out(dir, cfg, setup);
   LoopState ls;
-  CsvWriter gauges;
-  PvdWriter pvd((dir / "frames.pvd").string());
-  const std::string gauges_path = (dir / "gauges.csv").string();
   if (opt.resume) {
     ls = read_checkpoint((dir / "checkpoint.bin").string(), *solver);
-    const double last_out = ls.next_out > 0 ? sched.time(ls.next_out - 1) : -1.0;
-    gauges.open_append(gauges_path, columns, last_out);
-    if (fs::exists(pvd.path())) {
-      pvd = PvdWriter::load(pvd.path());
-      pvd.truncate_after(last_out);
-    }
+    const OutputSchedule sched(cfg.time);
+    out.continue_after(ls.next_out > 0 ? sched.time(ls.next_out - 1) : -1.0);
   } else {
-    gauges.open(gauges_path, columns);
+    out.start_new();
   }
-
-  RunResult res;
-  Progress progress(opt.quiet, opt.progress_tty && isatty(STDERR_FILENO), cfg.time.t_end);
-  double out_seconds = 0;
-  Snapshot snap;
   const long long step0 = ls.step;
-  const size_t n_all = solver->n_fluid() + solver->n_boundary();
   g_interrupt = 0;
-
-  auto write_outputs = [&](bool frame, const std::string& frame_name) {
-    const auto t0 = Clock::now();
-    solver->snapshot(snap);
-    snap.t = ls.t;
-    snap.step = ls.step;
-    if (frame) {
-      write_vtp((dir / "frames" / frame_name).string(), snap);
-      pvd.add(ls.t, "frames/" + frame_name);
-      pvd.write();
-      ++ls.frames;
-    }
-    out_seconds += since(t0);
-    return t0;
-  };
-
-  double next_checkpoint = cfg.time.checkpoint_interval > 0
-                               ? (std::floor(ls.t / cfg.time.checkpoint_interval) + 1) * cfg.time.checkpoint_interval
-                               : 0;
-  const auto t_loop = Clock::now();
-  double dt_first = 0;
-  try {
-    for (;;) {
-      // Periodic checkpoint, taken where an interrupt's would be (before begin_step).
-      if (cfg.time.checkpoint_interval > 0 && ls.t >= next_checkpoint) {
-        const auto t0 = Clock::now();
-        write_checkpoint((dir / "checkpoint.bin").string(), *solver, ls);
-        next_checkpoint = (std::floor(ls.t / cfg.time.checkpoint_interval) + 1) * cfg.time.checkpoint_interval;
-        out_seconds += since(t0);
-      }
-      const bool stop_now = g_interrupt.load() > 0 || (opt.max_steps >= 0 && ls.step - step0 >= opt.max_steps);
-      if (stop_now) {
-        // Interrupted: checkpoint the state as it is before begin_step (begin_step is a pure
-        // function of it, so a resumed run continues bit for bit), then one more density/force
-        // pass for a consistent last frame (not an output time, so not in the gauges), and stop.
-        write_checkpoint((dir / "checkpoint.bin").string(), *solver, ls);
-        solver->begin_step(ls.dt_prev);
-        write_outputs(true, fmt::format("last_step_{:08d}.vtp", ls.step));
-        res.status = "interrupted";
-        res.exit_code = kExitInterrupted;
-        res.message = fmt::format("interrupted at step {}, t = {:.9g} s; resume with: gridsph run --resume {}",
-                                  ls.step, ls.t, opt.out_dir);
-        break;
-      }
-      // NNPS, density, EOS, kick (1/2), momentum, external forces: the state at t_n.
-      const double dt_stable = solver->begin_step(ls.dt_prev);
-      if (dt_first == 0) dt_first = dt_stable;
-
-      if (ls.next_out < sched.count() && ls.t == sched.time(ls.next_out)) {
-        const bool frame = sched.is_frame(ls.next_out);
-        write_outputs(frame, fmt::format("frame_{:06d}.vtp", ls.next_out));
-        const auto t0 = Clock::now();
-        gauges.row(measure_gauges(snap, cfg.gauges, gctx));
-        out_seconds += since(t0);
-        ++ls.next_out;
-      }
-      if (ls.next_out >= sched.count()) {
-        res.status = "completed";
-        res.exit_code = kExitCompleted;
-        break;
-      }
-      double dt = cfg.time.dt > 0 ? cfg.time.dt : dt_stable;
-      if (!(dt > 1e-6 * dt_first) || !std::isfinite(dt))
-        throw SolverError(fmt::format("the time step collapsed to {:.3g} s (from {:.3g} s)", dt, dt_first));
-      const double t_next = sched.time(ls.next_out);
-      bool land = false;
-      if (ls.t + dt >= t_next) {
-        dt = t_next - ls.t;  // shorten the step to land exactly on the output time
-        land = true;
-      }
-      solver->end_step(dt);
-      ls.t = land ? t_next : ls.t + dt;
-      ls.dt_prev = dt;
-      ++ls.step;
-      progress.update(ls.t, ls.step - step0, double(n_all));
-    }
-  } catch (const SolverError& e) {
-    res.status = "failed";
-    res.exit_code = kExitFailed;
-    res.message = fmt::format("step {}, t = {:.9g} s: {}", ls.step, ls.t, e.what());
-  }
-  res.wall_loop_s = since(t_loop);
-  progress.finish();
-  if (res.status == "completed") write_checkpoint((dir / "checkpoint.bin").string(), *solver, ls);
-
-  res.steps = ls.step;
-  res.t = ls.t;
+  RunResult res = TimeLoop(cfg, opt, *solver, out, ls).run();
+  res.backend = solver->backend();
+  res.precision = solver->precision();
+  res.threads = setup.threads;
+  res.fluid = solver->n_fluid();
+  res.boundary = solver->n_boundary();
   res.wall_total_s = since(t_start);
-  const long long steps_here = ls.step - step0;
-  // Counted over all particles, fluid and boundary, as DualSPHysics counts them; the fluid-only
-  // figure is in run.json too.
-  res.particle_steps_per_s = res.wall_loop_s > 0 ? double(steps_here) * double(n_all) / res.wall_loop_s : 0;
 
-  const PhaseTimes pt = solver->times();
-  nlohmann::json j;
-  j["program"] = "gridsph";
-  j["version"] = GRIDSPH_VERSION;
-  j["case"] = {{"name", cfg.name}, {"source", cfg.source}, {"dimension", cfg.dim},
-               {"origin", {cfg.origin[0], cfg.origin[1], cfg.origin[2]}}};
-  j["precision"] = solver->precision();
-  j["backend"] = solver->backend();
-  j["threads"] = setup.threads;
-  j["particles"] = {{"fluid", solver->n_fluid()}, {"boundary", solver->n_boundary()}};
-  j["h"] = setup.physics.h;
-  j["c0"] = setup.physics.c0;
-  j["mass"] = setup.physics.mass;
-  j["steps"] = ls.step;
-  j["steps_this_run"] = steps_here;
-  j["resumed"] = opt.resume;
-  j["t_end"] = cfg.time.t_end;
-  j["simulated_time"] = ls.t;
-  j["frames"] = ls.frames;
-  j["wall_time_s"] = {{"total", res.wall_total_s},
-                      {"loop", res.wall_loop_s},
-                      {"solver", pt.total()},
-                      {"neighbour_search", pt.search},
-                      {"density", pt.density},
-                      {"forces", pt.forces},
-                      {"integrate", pt.integrate},
-                      {"output", out_seconds}};
-  j["particle_steps_per_s"] = res.particle_steps_per_s;
-  j["fluid_particle_steps_per_s"] =
-      res.wall_loop_s > 0 ? double(steps_here) * double(solver->n_fluid()) / res.wall_loop_s : 0;
-  j["bytes_per_particle"] = solver->bytes_per_particle();
-  j["particles_lost"] = res.status == "failed" && res.message.find("left the domain") != std::string::npos ? 1 : 0;
-  j["status"] = res.status;
-  j["exit_code"] = res.exit_code;
-  j["message"] = res.message;
-  write_file_atomic((dir / "run.json").string(), j.dump(2) + "\n");
-
-  if (!opt.quiet || res.exit_code != 0) {
-    if (res.exit_code == kExitCompleted)
-      fmt::print(stderr, "gridsph: completed {} steps to t = {:.6g} s in {:.2f} s ({:.3g} particle-steps/s); output in {}\n",
-                 steps_here, ls.t, res.wall_loop_s, res.particle_steps_per_s, opt.out_dir);
-    else
-      fmt::print(stderr, "gridsph: {}: {}\n", res.status, res.message);
-  }
+  RunFacts facts;
+  facts.steps_this_run = ls.step - step0;
+  facts.frames = ls.frames;
+  facts.output_seconds = out.seconds();
+  facts.resumed = opt.resume;
+  write_run_json(opt.out_dir, cfg, setup, *solver, res, facts);
+  print_run_summary(res, facts, opt.out_dir, opt.quiet);
   return res;
 }
 

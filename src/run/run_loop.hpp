@@ -7,6 +7,8 @@
 
 namespace gridsph {
 
+class RunObserver;
+
 struct RunOptions {
   std::string out_dir = "out";
   bool overwrite = false;
@@ -14,6 +16,7 @@ struct RunOptions {
   bool resume = false;         // continue from out_dir/checkpoint.bin
   long long max_steps = -1;    // stop after this many steps as if interrupted (tests, batch limits)
   bool progress_tty = true;    // a live line when stderr is a terminal
+  RunObserver* observer = nullptr;  // a live view (run/run_observer.hpp); null: none
 };
 
 // Exit codes: 0 completed, 2 bad input (thrown as InputError before anything runs),
@@ -26,11 +29,15 @@ struct RunResult {
   int exit_code = 0;
   std::string status;          // completed | interrupted | failed
   std::string message;
+  std::string backend, precision;
+  int threads = 0;
+  size_t fluid = 0, boundary = 0;
   long long steps = 0;
   double t = 0;
   double wall_loop_s = 0;      // the simulation loop (the paper's "elapsed time")
   double wall_total_s = 0;
   double particle_steps_per_s = 0;
+  size_t particles() const { return fluid + boundary; }
 };
 
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt);

@@ -12,12 +12,14 @@
 #include "case/builtin_cases.hpp"
 #include "case/case_reader.hpp"
 #include "case/particle_builder.hpp"
+#include "case/reference_cases.hpp"
 #include "run/bench_runner.hpp"
 
 namespace gridsph {
 namespace {
 
-CaseConfig builtin() { return read_case_string(default_case_toml(), "<builtin dam_break_2d>"); }
+CaseLoader builtin_loader() { return case_text_loader(default_case_toml(), "<builtin dam_break_2d>"); }
+CaseConfig builtin() { return builtin_loader()({}); }
 
 std::string run_capture(const std::string& cmd, int* rc) {
   std::string out;
@@ -57,7 +59,7 @@ void expect_keys(const nlohmann::json& j) {
 TEST(Bench, ScalesDxToTheRequestedCount) {
   const CaseConfig c = builtin();
   for (double target : {3000.0, 12000.0}) {
-    const ScaledCase s = scale_case_to_particles(c, target);
+    const ScaledCase s = scale_case_to_particles(builtin_loader(), target);
     const double n = double(s.n_fluid + s.n_boundary);
     EXPECT_NEAR(n / target, 1.0, 0.05) << "target " << target;
     // The geometry is kept: only dx changed.
@@ -78,7 +80,7 @@ TEST(Bench, ReferenceLayoutMatchesDualSphysicsCount) {
 }
 
 TEST(Bench, LibraryRunsEveryModeInterleaved) {
-  const ScaledCase s = scale_case_to_particles(builtin(), 3000);
+  const ScaledCase s = scale_case_to_particles(builtin_loader(), 3000);
   BenchOptions opt;
   opt.precisions = {"double", "single", "grid", "gridf"};
   opt.steps = 5;
