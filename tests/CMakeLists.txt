@@ -1,16 +1,32 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Every *_test.cpp below tests/ goes into one executable; ctest lists each TEST separately.
+# Every *_test.cpp below tests/ is compiled once and linked into two programs (see
+# tests/support/backends.hpp); ctest lists each test separately.
+#   gridsph_tests      the CPU backend, and the CUDA backend where a real device is present
+#   gridsph_tests_emu  the CUDA backend's own code on the emulated device (GRIDSPH_CUDA_EMULATION);
+#                      only the CUDA runs (names containing "Cuda"), listed as emu.<name>
 file(GLOB_RECURSE GRIDSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(gridsph_tests ${GRIDSPH_TEST_SOURCES})
-target_link_libraries(gridsph_tests PRIVATE gridsph_lib ${GRIDSPH_CUDA_BACKEND} GTest::gtest_main)
-target_include_directories(gridsph_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(gridsph_tests PRIVATE
+add_library(gridsph_test_objects OBJECT ${GRIDSPH_TEST_SOURCES} support/backends.cpp)
+target_link_libraries(gridsph_test_objects PUBLIC gridsph_lib GTest::gtest)
+target_include_directories(gridsph_test_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(gridsph_test_objects PUBLIC
   GRIDSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRIDSPH_BINARY="$<TARGET_FILE:gridsph>")
+gridsph_warnings(gridsph_test_objects)
+
+add_executable(gridsph_tests support/main_host.cpp)
+target_link_libraries(gridsph_tests PRIVATE gridsph_test_objects gridsph_lib ${GRIDSPH_CUDA_BACKEND} GTest::gtest)
 add_dependencies(gridsph_tests gridsph)
-gtest_discover_tests(gridsph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+gtest_discover_tests(gridsph_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+if(TARGET gridsph_cuda_emu)
+  add_executable(gridsph_tests_emu support/main_emulated.cpp)
+  target_link_libraries(gridsph_tests_emu PRIVATE gridsph_test_objects gridsph_lib gridsph_cuda_emu GTest::gtest)
+  add_dependencies(gridsph_tests_emu gridsph)
+  gtest_discover_tests(gridsph_tests_emu TEST_PREFIX "emu." NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 900 LABELS emulated)
+endif()
 
 # Python tests (tests/**/test_*.py) run with Debian's python3, which has python3-vtk9 and
 # matplotlib; each gets the program's path in GRIDSPH_BIN.

@@ -1,9 +1,7 @@
 // The CUDA backend against the CPU backend (its reference): same initial state, the same run to
-// round-off, bit-identical repeats and resumes, the same failure messages. Every test that needs
-// a device skips with "no CUDA device: <reason>" where there is none; the one that checks the
-// error for a missing device runs only there.
-
-
+// round-off, bit-identical repeats and resumes, the same failure messages. Parameterised by mode
+// and dimension over the CUDA backend of this test program: the real device where one is present
+// (gridsph_tests), the emulated device otherwise (gridsph_tests_emu, in every build and CI run).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +12,7 @@
 #include <vector>
 
 #include "cuda/cuda_solver.hpp"
+#include "support/backends.hpp"
 #include "support/short_runs.hpp"
 
 using namespace gridsph;
@@ -21,23 +20,17 @@ using namespace gridsph::testing;
 
 namespace {
 
-#define GRIDSPH_REQUIRE_CUDA()                                           \
-  do {                                                                   \
-    std::string why_;                                                    \
-    if (!cuda_device_available(&why_)) GTEST_SKIP() << "no CUDA device: " << why_; \
-  } while (0)
-
-const char* const kModes[] = {"double", "single", "grid", "gridf"};
-const int kDims[] = {2, 3};
 constexpr double kDt = 1e-4;  // below courant h / c0 (1.2e-4 in 2D, 1.7e-4 in 3D) for both cases
 constexpr int kSteps = 200;
 
 // 2D: the small dam break of short_runs.hpp (a / 12: 288 fluid particles).
 // 3D: cases/dam_break_3d.toml at dx = a / 8 (1024 fluid particles).
 SolverSetup small_case(int dim) {
-  if (dim == 2) return build_setup(read_case_string(small_dam_break_toml(12), "<test>"));
-  return build_setup(read_case_file(std::string(GRIDSPH_SOURCE_DIR) + "/cases/dam_break_3d.toml",
-                                    {"resolution.dx=0.00714375"}));
+  SolverSetup s = dim == 2 ? build_setup(read_case_string(small_dam_break_toml(12), "<test>"))
+                           : build_setup(read_case_file(std::string(GRIDSPH_SOURCE_DIR) + "/cases/dam_break_3d.toml",
+                                                        {"resolution.dx=0.00714375"}));
+  s.threads = 1;
+  return s;
 }
 
 std::unique_ptr<Solver> run_solver(const SolverSetup& s, const std::string& backend, const std::string& prec,
@@ -78,180 +71,156 @@ void expect_no_particle_lost(const SolverSetup& s, const Snapshot& snap, const s
   EXPECT_EQ(bad, 0) << what;
 }
 
+double max_abs_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double m = 0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
+}
+
+class CudaBackend : public ::testing::TestWithParam<Combo> {};
+
 }  // namespace
 
-TEST(CudaBackend, UnavailableWithoutDeviceThrowsClearly) {
-  std::string why;
-  if (cuda_device_available(&why)) GTEST_SKIP() << "a CUDA device is present; this test is for machines without";
-  EXPECT_FALSE(why.empty());
-  const SolverSetup s = small_case(2);
-  for (const char* prec : kModes) {
-    try {
-      make_solver(s, "cuda", prec);
-      ADD_FAILURE() << "make_solver(cuda) returned without a device";
-    } catch (const BackendUnavailable& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find("CUDA device"), std::string::npos) << msg;
-      EXPECT_NE(msg.find(why), std::string::npos) << msg;
-    }
-  }
-  // A wrong precision name is reported as such, device or not.
-  EXPECT_THROW(make_solver(s, "cuda", "quad"), std::invalid_argument);
+TEST_P(CudaBackend, InitialStateIsTheCpuState) {
+  const Combo c = GetParam();
+  const SolverSetup s = small_case(c.dim);
+  auto cpu = make_solver(s, "cpu", c.mode);
+  auto gpu = make_solver(s, "cuda", c.mode);
+  EXPECT_EQ(gpu->backend(), "cuda");
+  EXPECT_EQ(gpu->precision(), c.mode);
+  EXPECT_EQ(gpu->dim(), c.dim);
+  EXPECT_EQ(gpu->n_fluid(), cpu->n_fluid());
+  EXPECT_EQ(gpu->n_boundary(), cpu->n_boundary());
+  // Same conversion, same boundary sort: the checkpoints are the same bytes.
+  EXPECT_TRUE(state_of(*cpu) == state_of(*gpu)) << describe(c);
+  const Snapshot a = snap_of(*cpu), b = snap_of(*gpu);
+  EXPECT_EQ(a.pos, b.pos) << describe(c);
+  EXPECT_EQ(a.id, b.id) << describe(c);
+  EXPECT_EQ(a.type, b.type) << describe(c);
 }
 
-TEST(CudaBackend, InitialStateIsTheCpuState) {
-  GRIDSPH_REQUIRE_CUDA();
-  for (int dim : kDims) {
-    const SolverSetup s = small_case(dim);
-    for (const char* prec : kModes) {
-      auto cpu = make_solver(s, "cpu", prec);
-      auto gpu = make_solver(s, "cuda", prec);
-      EXPECT_EQ(gpu->backend(), "cuda");
-      EXPECT_EQ(gpu->precision(), prec);
-      EXPECT_EQ(gpu->dim(), dim);
-      EXPECT_EQ(gpu->n_fluid(), cpu->n_fluid());
-      EXPECT_EQ(gpu->n_boundary(), cpu->n_boundary());
-      // Same conversion, same boundary sort: the checkpoints are the same bytes.
-      EXPECT_TRUE(state_of(*cpu) == state_of(*gpu)) << prec << " " << dim << "D";
-      const Snapshot a = snap_of(*cpu), b = snap_of(*gpu);
-      EXPECT_EQ(a.pos, b.pos) << prec << " " << dim << "D";
-      EXPECT_EQ(a.id, b.id) << prec << " " << dim << "D";
-      EXPECT_EQ(a.type, b.type) << prec << " " << dim << "D";
-    }
-  }
-}
-
-// The two backends run the same per-particle code on the same particle order (the sorts are both
-// the unique stable order, the gathers sum neighbours in the same order), so they differ only in
-// rounding of single operations: nvcc contracts a*b+c into FMAs in the device code where g++
-// (-march=native, fp-contract=fast) chooses differently on the host. That is ~1 ulp per
-// operation, amplified by the stiff Tait EOS (relative density errors grow ~7 / (x^7 - 1), a few
-// hundred near rho0) and carried for 200 steps, during which the column has barely started to fall
-// (0.02 s, g t^2 / 2 = 2 mm ~ 0.4 dx). Expected differences are ~1e-13 dx in double and ~1e-5 dx
-// with float storage or arithmetic (unit round-off 6e-8 of a position ~ 20 dx, times the same
-// amplification); the tolerances leave about two orders of magnitude above that:
+// The two backends run the same per-pair functions on the same particle order (both sorts give
+// the unique stable order), but sum them differently: the GPU gathers every neighbour of a
+// particle in cell order, the CPU evaluates each pair once and adds it to both particles
+// (half_stencil.hpp); on a real GPU nvcc also contracts a*b+c into FMAs where g++ chooses
+// differently. That is ~1 ulp per sum, amplified by the stiff Tait EOS (relative density errors
+// grow ~7 / (x^7 - 1), a few hundred near rho0) and carried for 200 steps, during which the column
+// has barely started to fall (0.02 s, g t^2 / 2 = 2 mm ~ 0.4 dx). Expected differences are
+// ~1e-13 dx in double and ~1e-5 dx with float storage or arithmetic; the tolerances leave two
+// orders of magnitude above that:
 //   double: RMS / dx < 1e-9;  single, grid, gridf: RMS / dx < 1e-3.
-TEST(CudaBackend, MatchesCpuAfter200Steps) {
-  GRIDSPH_REQUIRE_CUDA();
-  for (int dim : kDims) {
-    const SolverSetup s = small_case(dim);
-    for (const char* prec : kModes) {
-      const std::string what = std::string(prec) + " " + std::to_string(dim) + "D";
-      double dt_cpu = 0, dt_gpu = 0;
-      const Snapshot a = snap_of(*run_solver(s, "cpu", prec, kSteps, kDt, &dt_cpu));
-      const Snapshot b = snap_of(*run_solver(s, "cuda", prec, kSteps, kDt, &dt_gpu));
-      expect_no_particle_lost(s, a, what + " cpu");
-      expect_no_particle_lost(s, b, what + " cuda");
-      const double rms = rms_position_difference(a, b) / s.physics.dx;
-      const double tol = std::string(prec) == "double" ? 1e-9 : 1e-3;
-      EXPECT_LT(rms, tol) << what;
-      // The stable dt is a minimum over the same values up to the same round-off.
-      EXPECT_NEAR(dt_gpu, dt_cpu, (std::string(prec) == "double" ? 1e-9 : 1e-3) * dt_cpu) << what;
-      // It moved: gravity pulled the column down by about g t^2 / 2.
-      double max_v = 0;
-      for (size_t i = 0; i < b.n_fluid; ++i) max_v = std::max(max_v, std::abs(b.vel[3 * i + dim - 1]));
-      EXPECT_GT(max_v, 0.01) << what;
-      std::printf("  %-6s %dD  rms(cuda - cpu) / dx = %.3e  (tolerance %.0e)\n", prec, dim, rms, tol);
-    }
-  }
+TEST_P(CudaBackend, MatchesCpuAfter200Steps) {
+  const Combo c = GetParam();
+  const SolverSetup s = small_case(c.dim);
+  double dt_cpu = 0, dt_gpu = 0;
+  const Snapshot a = snap_of(*run_solver(s, "cpu", c.mode, kSteps, kDt, &dt_cpu));
+  const Snapshot b = snap_of(*run_solver(s, "cuda", c.mode, kSteps, kDt, &dt_gpu));
+  expect_no_particle_lost(s, a, describe(c) + " cpu");
+  expect_no_particle_lost(s, b, describe(c) + " cuda");
+  const double rms = rms_position_difference(a, b) / s.physics.dx;
+  const double tol = c.mode == "double" ? 1e-9 : 1e-3;
+  EXPECT_LT(rms, tol) << describe(c);
+  // The stable dt is a minimum over the same values up to the same round-off.
+  EXPECT_NEAR(dt_gpu, dt_cpu, tol * dt_cpu) << describe(c);
+  // It moved: gravity pulled the column down by about g t^2 / 2.
+  double max_v = 0;
+  for (size_t i = 0; i < b.n_fluid; ++i) max_v = std::max(max_v, std::abs(b.vel[3 * i + c.dim - 1]));
+  EXPECT_GT(max_v, 0.01) << describe(c);
+  const double dv = max_abs_difference(a.vel, b.vel), drho = max_abs_difference(a.rho, b.rho);
+  std::printf("  %s on %s: rms(cuda - cpu) / dx = %.3e (tolerance %.0e), max |dv| = %.3e m/s, max |drho| = %.3e\n",
+              describe(c).c_str(), cuda_device_name().c_str(), rms, tol, dv, drho);
+  RecordProperty("rms_over_dx", std::to_string(rms));
 }
 
-TEST(CudaBackend, RepeatedRunIsBitIdentical) {
-  GRIDSPH_REQUIRE_CUDA();
-  for (int dim : kDims) {
-    const SolverSetup s = small_case(dim);
-    for (const char* prec : kModes) {
-      const std::string what = std::string(prec) + " " + std::to_string(dim) + "D";
-      auto r1 = run_solver(s, "cuda", prec, kSteps, kDt);
-      auto r2 = run_solver(s, "cuda", prec, kSteps, kDt);
-      const Snapshot a = snap_of(*r1), b = snap_of(*r2);
-      EXPECT_EQ(a.pos, b.pos) << what;
-      EXPECT_EQ(a.vel, b.vel) << what;
-      EXPECT_EQ(a.rho, b.rho) << what;
-      EXPECT_EQ(a.p, b.p) << what;
-      EXPECT_TRUE(state_of(*r1) == state_of(*r2)) << what;
-    }
-  }
+TEST_P(CudaBackend, RepeatedRunIsBitIdentical) {
+  const Combo c = GetParam();
+  const SolverSetup s = small_case(c.dim);
+  auto r1 = run_solver(s, "cuda", c.mode, kSteps, kDt);
+  auto r2 = run_solver(s, "cuda", c.mode, kSteps, kDt);
+  const Snapshot a = snap_of(*r1), b = snap_of(*r2);
+  EXPECT_EQ(a.pos, b.pos) << describe(c);
+  EXPECT_EQ(a.vel, b.vel) << describe(c);
+  EXPECT_EQ(a.rho, b.rho) << describe(c);
+  EXPECT_EQ(a.p, b.p) << describe(c);
+  EXPECT_TRUE(state_of(*r1) == state_of(*r2)) << describe(c);
 }
 
-TEST(CudaBackend, ResumeFromCheckpointIsBitIdentical) {
-  GRIDSPH_REQUIRE_CUDA();
-  for (int dim : kDims) {
-    const SolverSetup s = small_case(dim);
-    for (const char* prec : kModes) {
-      const std::string what = std::string(prec) + " " + std::to_string(dim) + "D";
-      auto straight = run_solver(s, "cuda", prec, 50, kDt);
-      const std::string saved = state_of(*straight);
-      for (int k = 0; k < 50; ++k) {
-        straight->begin_step(kDt);
-        straight->end_step(kDt);
-      }
-      auto resumed = make_solver(s, "cuda", prec);
-      std::istringstream in(saved);
-      resumed->load_state(in);
-      EXPECT_TRUE(state_of(*resumed) == saved) << what;
-      for (int k = 0; k < 50; ++k) {
-        resumed->begin_step(kDt);
-        resumed->end_step(kDt);
-      }
-      const Snapshot a = snap_of(*straight), b = snap_of(*resumed);
-      EXPECT_EQ(a.pos, b.pos) << what;
-      EXPECT_EQ(a.vel, b.vel) << what;
-      EXPECT_TRUE(state_of(*straight) == state_of(*resumed)) << what;
-    }
+TEST_P(CudaBackend, ResumeFromCheckpointIsBitIdentical) {
+  const Combo c = GetParam();
+  const SolverSetup s = small_case(c.dim);
+  auto straight = run_solver(s, "cuda", c.mode, 50, kDt);
+  const std::string saved = state_of(*straight);
+  for (int k = 0; k < 50; ++k) {
+    straight->begin_step(kDt);
+    straight->end_step(kDt);
   }
+  auto resumed = make_solver(s, "cuda", c.mode);
+  std::istringstream in(saved);
+  resumed->load_state(in);
+  EXPECT_TRUE(state_of(*resumed) == saved) << describe(c);
+  for (int k = 0; k < 50; ++k) {
+    resumed->begin_step(kDt);
+    resumed->end_step(kDt);
+  }
+  const Snapshot a = snap_of(*straight), b = snap_of(*resumed);
+  EXPECT_EQ(a.pos, b.pos) << describe(c);
+  EXPECT_EQ(a.vel, b.vel) << describe(c);
+  EXPECT_TRUE(state_of(*straight) == state_of(*resumed)) << describe(c);
 }
 
-// A CPU checkpoint resumes on the GPU (and the other way): the format is HostParticles' for both.
-TEST(CudaBackend, CheckpointsMoveBetweenBackends) {
-  GRIDSPH_REQUIRE_CUDA();
-  const SolverSetup s = small_case(2);
-  for (const char* prec : kModes) {
-    auto cpu = run_solver(s, "cpu", prec, 20, kDt);
-    const std::string saved = state_of(*cpu);
-    auto gpu = make_solver(s, "cuda", prec);
-    std::istringstream in(saved);
-    gpu->load_state(in);
-    EXPECT_TRUE(state_of(*gpu) == saved) << prec;
-    const Snapshot a = snap_of(*cpu), b = snap_of(*gpu);
-    EXPECT_EQ(a.pos, b.pos) << prec;
-    EXPECT_EQ(a.vel, b.vel) << prec;
-    EXPECT_EQ(a.rho, b.rho) << prec;
-    gpu->begin_step(kDt);
-    gpu->end_step(kDt);
-    expect_no_particle_lost(s, snap_of(*gpu), prec);
-  }
+// A CPU checkpoint resumes on the GPU and a GPU one on the CPU: the format is the field list's
+// for both.
+TEST_P(CudaBackend, CheckpointsMoveBetweenBackends) {
+  const Combo c = GetParam();
+  const SolverSetup s = small_case(c.dim);
+  auto cpu = run_solver(s, "cpu", c.mode, 20, kDt);
+  const std::string saved = state_of(*cpu);
+  auto gpu = make_solver(s, "cuda", c.mode);
+  std::istringstream in(saved);
+  gpu->load_state(in);
+  EXPECT_TRUE(state_of(*gpu) == saved) << describe(c);
+  const Snapshot a = snap_of(*cpu), b = snap_of(*gpu);
+  EXPECT_EQ(a.pos, b.pos) << describe(c);
+  EXPECT_EQ(a.vel, b.vel) << describe(c);
+  EXPECT_EQ(a.rho, b.rho) << describe(c);
+  gpu->begin_step(kDt);
+  gpu->end_step(kDt);
+  expect_no_particle_lost(s, snap_of(*gpu), describe(c));
+  // and back
+  const std::string from_gpu = state_of(*gpu);
+  auto cpu2 = make_solver(s, "cpu", c.mode);
+  std::istringstream in2(from_gpu);
+  cpu2->load_state(in2);
+  EXPECT_TRUE(state_of(*cpu2) == from_gpu) << describe(c);
 }
 
-TEST(CudaBackend, ParticleLeavingTheDomainFailsLikeCpu) {
-  GRIDSPH_REQUIRE_CUDA();
-  SolverSetup s = small_case(2);
+TEST_P(CudaBackend, ParticleLeavingTheDomainFailsLikeCpu) {
+  const Combo c = GetParam();
+  SolverSetup s = small_case(c.dim);
   s.fluid_vel.assign(s.fluid_pos.size(), 0.0);
   s.fluid_vel[0] = -1000.0;  // particle 0 crosses the lower x face (0.02 m away) in one step
-  for (const char* prec : kModes) {
-    std::string msg_cpu, msg_gpu;
-    for (const char* backend : {"cpu", "cuda"}) {
-      auto solver = make_solver(s, backend, prec);
-      solver->begin_step(0);
-      solver->end_step(kDt);
-      try {
-        solver->begin_step(kDt);
-        ADD_FAILURE() << backend << " " << prec << ": no error for a particle outside the domain";
-      } catch (const SolverError& e) {
-        (std::string(backend) == "cpu" ? msg_cpu : msg_gpu) = e.what();
-      }
+  std::string msg_cpu, msg_gpu;
+  for (const char* backend : {"cpu", "cuda"}) {
+    auto solver = make_solver(s, backend, c.mode);
+    solver->begin_step(0);
+    solver->end_step(kDt);
+    try {
+      solver->begin_step(kDt);
+      ADD_FAILURE() << backend << " " << describe(c) << ": no error for a particle outside the domain";
+    } catch (const SolverError& e) {
+      (std::string(backend) == "cpu" ? msg_cpu : msg_gpu) = e.what();
     }
-    EXPECT_NE(msg_gpu.find("fluid particle 0 left the domain at ("), std::string::npos) << msg_gpu;
-    // The position (6 digits) can only differ by the backends' round-off; in double it cannot show.
-    if (std::string(prec) == "double") EXPECT_EQ(msg_gpu, msg_cpu);
-    else EXPECT_EQ(msg_gpu.substr(0, msg_gpu.find(" at (")), msg_cpu.substr(0, msg_cpu.find(" at (")));
   }
+  EXPECT_NE(msg_gpu.find("fluid particle 0 left the domain at ("), std::string::npos) << msg_gpu;
+  // The position (6 digits) can only differ by the backends' round-off; in double it cannot show.
+  if (c.mode == "double") EXPECT_EQ(msg_gpu, msg_cpu);
+  else EXPECT_EQ(msg_gpu.substr(0, msg_gpu.find(" at (")), msg_cpu.substr(0, msg_cpu.find(" at (")));
 }
 
-TEST(CudaBackend, ReportsPhaseTimesAndStorage) {
-  GRIDSPH_REQUIRE_CUDA();
-  const SolverSetup s = small_case(2);
-  auto gpu = run_solver(s, "cuda", "grid", 10, kDt);
+TEST_P(CudaBackend, ReportsPhaseTimesAndStorage) {
+  const Combo c = GetParam();
+  const SolverSetup s = small_case(c.dim);
+  auto gpu = run_solver(s, "cuda", c.mode, 10, kDt);
   const PhaseTimes t = gpu->times();
   EXPECT_GT(t.search, 0);
   EXPECT_GT(t.density, 0);
@@ -259,8 +228,56 @@ TEST(CudaBackend, ReportsPhaseTimesAndStorage) {
   EXPECT_GT(t.integrate, 0);
   gpu->reset_times();
   EXPECT_EQ(gpu->times().total(), 0);
-  auto cpu = make_solver(s, "cpu", "grid");
+  auto cpu = make_solver(s, "cpu", c.mode);
   EXPECT_GT(gpu->bytes_per_particle(), cpu->bytes_per_particle() * 0.9);
 }
 
+INSTANTIATE_TEST_SUITE_P(Device, CudaBackend, ::testing::ValuesIn(cuda_combos(all_modes(), {2, 3})), combo_name);
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(CudaBackend);
 
+// The kernels promise results that do not depend on the order in which blocks and threads run
+// (every thread writes only its own particle; the only atomics are a max and a count). The
+// emulated device visits blocks and threads in an order drawn from a seed: two seeds, the same
+// bits. (Only the emulated device lets a test choose the order; on a real device
+// RepeatedRunIsBitIdentical covers the hardware's.)
+class CudaBlockOrder : public ::testing::TestWithParam<Combo> {};
+TEST_P(CudaBlockOrder, ResultDoesNotDependOnIt) {
+  const Combo c = GetParam();
+  const SolverSetup s = small_case(c.dim);
+  set_device_seed(1);
+  auto r1 = run_solver(s, "cuda", c.mode, 50, kDt);
+  set_device_seed(0x9e3779b97f4a7c15ull);
+  auto r2 = run_solver(s, "cuda", c.mode, 50, kDt);
+  set_device_seed(1);
+  EXPECT_TRUE(state_of(*r1) == state_of(*r2)) << describe(c);
+  EXPECT_EQ(snap_of(*r1).pos, snap_of(*r2).pos) << describe(c);
+}
+std::vector<Combo> emulated_combos() { return set_device_seed ? cuda_combos(all_modes(), {2, 3}) : std::vector<Combo>{}; }
+INSTANTIATE_TEST_SUITE_P(Emulated, CudaBlockOrder, ::testing::ValuesIn(emulated_combos()), combo_name);
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(CudaBlockOrder);
+
+// Where this program has no CUDA backend to test (no device, or no CUDA in the build),
+// `--backend cuda` must fail with a message that names the reason, for every mode, and a wrong
+// mode name must still be reported as such.
+class CudaUnavailable : public ::testing::TestWithParam<std::string> {};
+TEST_P(CudaUnavailable, MakeSolverThrowsClearly) {
+  std::string why;
+  ASSERT_FALSE(cuda_device_available(&why));
+  EXPECT_FALSE(why.empty());
+  const SolverSetup s = small_case(2);
+  try {
+    make_solver(s, "cuda", GetParam());
+    ADD_FAILURE() << "make_solver(cuda) returned without a device";
+  } catch (const BackendUnavailable& e) {
+    EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(make_solver(s, "cuda", "quad"), std::invalid_argument);
+}
+std::vector<std::string> modes_without_cuda() {
+  for (const auto& b : test_backends())
+    if (b == "cuda") return {};
+  return cuda_device_available() ? std::vector<std::string>{} : all_modes();
+}
+INSTANTIATE_TEST_SUITE_P(NoDevice, CudaUnavailable, ::testing::ValuesIn(modes_without_cuda()),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(CudaUnavailable);

@@ -120,6 +120,8 @@ TEST(NeighbourSearch, SortIsIndependentOfThreadCount) {
   EXPECT_EQ(st1, st2);
   for (size_t k = 1; k < p1.size(); ++k) {
     ASSERT_LE(keys[p1[k - 1]], keys[p1[k]]);
-    if (keys[p1[k - 1]] == keys[p1[k]]) ASSERT_LT(p1[k - 1], p1[k]);  // stable
+    if (keys[p1[k - 1]] == keys[p1[k]]) {
+      ASSERT_LT(p1[k - 1], p1[k]);  // stable
+    }
   }
 }

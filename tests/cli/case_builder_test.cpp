@@ -99,7 +99,7 @@ double density_at_centre(const SolverSetup& s, const double* x) {
   auto W3 = CubicSpline<3, double>::make(s.physics.h);
   for (size_t j = 0; j < s.n_fluid(); ++j) {
     double r2 = 0;
-    for (int d = 0; d < D; ++d) r2 += (s.fluid_pos[j * D + d] - x[d]) * (s.fluid_pos[j * D + d] - x[d]);
+    for (int d = 0; d < D && d < 3; ++d) r2 += (s.fluid_pos[j * D + d] - x[d]) * (s.fluid_pos[j * D + d] - x[d]);
     rho += s.physics.mass * (D == 1 ? W1.w(r2) : D == 2 ? W2.w(r2) : W3.w(r2));
   }
   return rho;

@@ -55,12 +55,12 @@ output_interval = 0.01
   return s;
 }
 
-// Runs `steps` steps with the case's dt (fixed if the case sets time.dt) and returns the state.
+// Runs `steps` steps with dt fixed_dt (> 0) or the stable one, and returns the state.
 inline Snapshot run_steps(const SolverSetup& setup, const std::string& precision, int steps, double fixed_dt,
-                          int threads = 1) {
+                          int threads = 1, const std::string& backend = "cpu") {
   SolverSetup s = setup;
   s.threads = threads;
-  auto solver = make_solver(s, "cpu", precision);
+  auto solver = make_solver(s, backend, precision);
   double dt_prev = 0;
   for (int k = 0; k < steps; ++k) {
     const double dt_stable = solver->begin_step(dt_prev);
@@ -71,6 +71,23 @@ inline Snapshot run_steps(const SolverSetup& setup, const std::string& precision
   Snapshot snap;
   solver->snapshot(snap);
   return snap;
+}
+
+// Runs the solver until t >= t_end with the stable dt (a particle leaving the domain or a
+// non-finite value throws SolverError), then one more density/force pass so that the snapshot's
+// densities and velocities belong to the same time.
+inline Snapshot run_until(Solver& solver, double t_end) {
+  double t = 0, dt_prev = 0;
+  while (t < t_end) {
+    const double dt = solver.begin_step(dt_prev);
+    solver.end_step(dt);
+    t += dt;
+    dt_prev = dt;
+  }
+  solver.begin_step(dt_prev);
+  Snapshot s;
+  solver.snapshot(s);
+  return s;
 }
 
 // RMS distance between the fluid particles of two snapshots of the same case.

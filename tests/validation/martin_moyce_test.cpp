@@ -17,8 +17,10 @@
 #include "case/case_reader.hpp"
 #include "io/csv_writer.hpp"
 #include "run/run_loop.hpp"
+#include "support/backends.hpp"
 
 using namespace gridsph;
+using namespace gridsph::testing;
 
 namespace {
 
@@ -65,13 +67,16 @@ Series read_columns(const std::string& path, const std::string& xcol, const std:
 
 }  // namespace
 
-TEST(Validation, DamBreakFollowsMartinMoyce) {
+class MartinMoyce : public ::testing::TestWithParam<Combo> {};
+
+TEST_P(MartinMoyce, DamBreakFollowsTheExperiment) {
+  const Combo c = GetParam();
   const std::string src = GRIDSPH_SOURCE_DIR;
-  const auto out = std::filesystem::temp_directory_path() / "gridsph_validation_mm";
+  const auto out = std::filesystem::temp_directory_path() / ("gridsph_validation_mm_" + c.backend + "_" + c.mode);
   CaseConfig cfg = read_case_file(src + "/cases/dam_break_2d.toml",
                                   {"physics.alpha=0.1", "physics.beta=0.0", "resolution.dx=0.00119062500", "time.t_end=0.175",
-                                   "time.output_interval=0.0025",
-                                   "time.frame_every=0"});
+                                   "time.output_interval=0.0025", "time.frame_every=0",
+                                   "run.backend=\"" + c.backend + "\"", "run.precision=\"" + c.mode + "\""});
   RunOptions opt;
   opt.out_dir = out.string();
   opt.overwrite = true;
@@ -89,7 +94,7 @@ TEST(Validation, DamBreakFollowsMartinMoyce) {
     const double T = z_exp.t[i];
     if (T < 0.8 || T > 3.0) continue;
     const double dz = interp(z, T) - z_exp.v[i];
-    std::printf("front  T = %.2f  Z_exp = %.2f  Z_sim = %.3f  diff %+.3f\n", T, z_exp.v[i], interp(z, T), dz);
+    std::printf("%s front  T = %.2f  Z_exp = %.2f  Z_sim = %.3f  diff %+.3f\n", describe(c).c_str(), T, z_exp.v[i], interp(z, T), dz);
     EXPECT_GE(dz, -0.05) << "T = " << T;
     EXPECT_LE(dz, 0.35) << "T = " << T;
     ++checked;
@@ -107,7 +112,9 @@ TEST(Validation, DamBreakFollowsMartinMoyce) {
       if (std::abs(h.t[k] - T) <= 0.1) sum += h.v[k], ++cnt;
     ASSERT_GT(cnt, 2);
     const double dh = sum / cnt - h_exp.v[i];
-    std::printf("height T = %.2f  H_exp = %.2f  H_sim = %.3f  diff %+.3f\n", T, h_exp.v[i], sum / cnt, dh);
+    std::printf("%s height T = %.2f  H_exp = %.2f  H_sim = %.3f  diff %+.3f\n", describe(c).c_str(), T, h_exp.v[i], sum / cnt, dh);
     EXPECT_LE(std::abs(dh), 0.05) << "T = " << T;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, MartinMoyce, ::testing::ValuesIn(backend_combos(all_modes())), combo_name);
