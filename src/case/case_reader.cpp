@@ -173,6 +173,16 @@ void read_physics(const View& s, CaseConfig& c) {
   s.non_negative("wall_D", p.wall_D);
   p.wall_r0_factor = s.number("wall_r0_factor", p.wall_r0_factor);
   s.positive("wall_r0_factor", p.wall_r0_factor);
+  // Density range of a fluid particle; outside it the particle is removed (DualSPHysics'
+  // RhopOut). The ceiling defaults to 1.3 rho0: a particle compressed by 30 % at Mach 0.1 means a
+  // blown-up pair. There is no floor by default: with summation density a particle at the free
+  // surface has fewer neighbours, and a lone droplet has only its self term m W(0) (0.27 rho0 in
+  // the dam break, 0.58 rho0 at the column's corners at t = 0), so DualSPHysics' 0.7 rho0 floor,
+  // made for its continuity-equation density, would remove the free surface.
+  p.rho_min = s.number("rho_min", 0.0);
+  s.check(p.rho_min >= 0 && p.rho_min < p.rho0, "rho_min", fmt::format("must be in [0, rho0 = {})", p.rho0));
+  p.rho_max = s.number("rho_max", 1.3 * p.rho0);
+  s.check(p.rho_max > p.rho0, "rho_max", fmt::format("must be > rho0 = {}", p.rho0));
 }
 
 void read_time(const View& s, TimeSpec& t) {
@@ -196,7 +206,9 @@ void read_run(const View& s, RunSpec& r) {
   r.backend = s.string("backend", r.backend);
   s.check(r.backend == "cpu" || r.backend == "cuda", "backend", "must be \"cpu\" or \"cuda\"");
   r.threads = s.integer("threads", r.threads);
-  s.check(r.threads >= 0, "threads", "must be >= 0");
+  s.check(r.threads >= 0 && r.threads <= 4096, "threads", "must be in [0, 4096] (0: all cores)");
+  r.max_lost_fraction = s.number("max_lost_fraction", r.max_lost_fraction);
+  s.check(r.max_lost_fraction >= 0 && r.max_lost_fraction <= 1, "max_lost_fraction", "must be in [0, 1]");
 }
 
 void read_gauges(const TomlContext& ctx, const toml::table& root, CaseConfig& c) {

@@ -13,9 +13,10 @@ const std::vector<SchemaSection>& case_schema() {
       {"tank", false, {"min", "max", "layers", "open_top"}},
       {"wall", true, {"min", "max"}},
       {"physics", false, {"rho0", "gravity", "c0_factor", "c0", "h_max", "gamma", "alpha", "beta",
-                          "phi_factor", "clamp_negative_pressure", "wall_viscosity", "wall_D", "wall_r0_factor"}},
+                          "phi_factor", "clamp_negative_pressure", "wall_viscosity", "wall_D", "wall_r0_factor",
+                          "rho_min", "rho_max"}},
       {"time", false, {"t_end", "courant", "dt", "output_interval", "frame_every", "checkpoint_interval"}},
-      {"run", false, {"precision", "backend", "threads"}},
+      {"run", false, {"precision", "backend", "threads", "max_lost_fraction"}},
       {"gauges", false, {"a", "front_min_neighbours", "column_band", "column_wall_x", "probe"}},
       {"gauges.probe", true, {"name", "position"}},
   };

@@ -37,16 +37,18 @@ std::string write_case_toml(const CaseConfig& c) {
   const PhysicsSpec& p = c.physics;
   s += fmt::format(
       "\n[physics]\nrho0 = {}\ngravity = {}\nc0_factor = {}\nc0 = {}\nh_max = {}\ngamma = {}\nalpha = {}\n"
-      "beta = {}\nphi_factor = {}\nclamp_negative_pressure = {}\nwall_viscosity = {}\nwall_D = {}\nwall_r0_factor = {}\n",
+      "beta = {}\nphi_factor = {}\nclamp_negative_pressure = {}\nwall_viscosity = {}\nwall_D = {}\nwall_r0_factor = {}\n"
+      "rho_min = {}\nrho_max = {}\n",
       num(p.rho0), vec(p.gravity, D), num(p.c0_factor), num(p.c0), num(p.h_max), num(p.gamma), num(p.alpha),
-      num(p.beta), num(p.phi_factor), boolean(p.clamp_negative_pressure), boolean(p.wall_viscosity), num(p.wall_D), num(p.wall_r0_factor));
+      num(p.beta), num(p.phi_factor), boolean(p.clamp_negative_pressure), boolean(p.wall_viscosity), num(p.wall_D),
+      num(p.wall_r0_factor), num(p.rho_min), num(p.rho_max));
   const TimeSpec& t = c.time;
   s += fmt::format(
       "\n[time]\nt_end = {}\ncourant = {}\ndt = {}\noutput_interval = {}\nframe_every = {}\n"
       "checkpoint_interval = {}\n",
       num(t.t_end), num(t.courant), num(t.dt), num(t.output_interval), t.frame_every, num(t.checkpoint_interval));
-  s += fmt::format("\n[run]\nprecision = {}\nbackend = {}\nthreads = {}\n", toml_quote(c.run.precision),
-                   toml_quote(c.run.backend), c.run.threads);
+  s += fmt::format("\n[run]\nprecision = {}\nbackend = {}\nthreads = {}\nmax_lost_fraction = {}\n",
+                   toml_quote(c.run.precision), toml_quote(c.run.backend), c.run.threads, num(c.run.max_lost_fraction));
   const GaugeSpec& g = c.gauges;
   s += fmt::format("\n[gauges]\na = {}\nfront_min_neighbours = {}\ncolumn_band = {}\ncolumn_wall_x = {}\n",
                    num(g.a), num(g.front_min_neighbours), num(g.column_band), num(g.column_wall_x));

@@ -184,6 +184,8 @@ SolverSetup build_setup(const CaseConfig& c) {
   p.clamp_negative_pressure = ph.clamp_negative_pressure;
   p.wall_viscosity = ph.wall_viscosity;
   p.courant = c.time.courant;
+  p.rho_min = ph.rho_min;
+  p.rho_max = ph.rho_max;
   return s;
 }
 

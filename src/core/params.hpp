@@ -21,6 +21,8 @@ struct PhysicsParams {
   bool clamp_negative_pressure = true;  // p = max(p, 0): no tension at the free surface
   bool wall_viscosity = false;          // artificial viscosity also against (resting) wall particles
   double courant = 0.2;      // dt = courant * min(dt_force, dt_viscous)
+  double rho_min = 0;        // a fluid particle whose density leaves [rho_min, rho_max] is removed
+  double rho_max = 1e300;    //   (as DualSPHysics' RhopOut) [kg/m^D]
 };
 
 }  // namespace gridsph

@@ -2,7 +2,9 @@
 // Stable counting sort of particles by linear cell index, parallel and deterministic: each
 // thread histograms a fixed contiguous chunk, offsets are scanned cell-major / chunk-minor, and
 // each thread scatters its chunk in order. The resulting order is the unique stable order, so it
-// is the same for any thread count.
+// is the same for any thread count. order_bins_by() then orders each cell's particles by id, so
+// that the order is (cell, id): a function of the positions alone, not of the particles' history
+// (the same in every process of a decomposed run, and on every backend).
 #include <omp.h>
 
 #include <algorithm>
@@ -66,6 +68,25 @@ class CellSorter {
       for (int i = chunk_begin(c); i < chunk_begin(c + 1); ++i) perm[h[k[i]]++] = i;
     }
     return -1;
+  }
+
+  // Orders the particles of every bin of the last sort by key[perm[k]] (insertion sort: after
+  // the first step a cell's particles arrive almost in order). Keys within a bin must differ.
+  void order_bins_by(const uint32_t* key, const std::vector<int32_t>& start, std::vector<int32_t>& perm,
+                     int threads) const {
+    const int bins = int(start.size()) - 1;
+    int32_t* const p = perm.data();
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int c = 0; c < bins; ++c) {
+      const int32_t b = start[size_t(c)], e = start[size_t(c) + 1];
+      for (int32_t k = b + 1; k < e; ++k) {
+        const int32_t v = p[k];
+        const uint32_t kv = key[v];
+        int32_t j = k - 1;
+        for (; j >= b && key[p[j]] > kv; --j) p[j + 1] = p[j];
+        p[j + 1] = v;
+      }
+    }
   }
 
  private:

@@ -34,21 +34,20 @@ class CpuSolver final : public SolverBase<P, D> {
   std::string backend() const override { return "cpu"; }
 
  private:
-  // Bins the fluid particles (the key pass of the sort: a particle outside the domain stops the
-  // run) and reorders every permuted field by cell in one gather pass into the shadow arrays,
-  // which then swap places with the live ones: three parallel passes per step, whatever the
-  // field count. rho and the density accumulators are zeroed in the same pass.
+  // Bins the fluid particles (the key pass of the sort; the lost ones into the last bin),
+  // orders each cell by id, records and drops the lost particles, and reorders every permuted
+  // field in one gather pass into the shadow arrays, which then swap places with the live ones.
+  // rho and the density accumulators are zeroed in the same pass.
   void sort() override {
     const auto f = hp_.fluid_view();
     const GridFrame<D> g = g_;
-    const int outside = sorter_.sort_keyed(
-        [f, g](int i) {
-          const auto c = P::cell_of(P::template load<D>(f.x, f.cell, i), g);
-          return g.inside(c) ? g.linear(c) : int32_t(-1);
-        },
-        f.lin, f.n, ncells_, threads_, fstart_, perm_);
-    if (outside >= 0) this->report_outside(outside);
-    const int n = f.n;
+    const Real lo = this->rho_min_, hi = this->rho_max_;
+    const int32_t lost_bin = ncells_;
+    sorter_.sort_keyed([f, g, lo, hi, lost_bin](int i) { return bin_of<P, D>(f, i, g, lo, hi, lost_bin); }, f.lin,
+                       f.n, ncells_ + 1, threads_, fstart_, perm_);
+    sorter_.order_bins_by(f.id, fstart_, perm_, threads_);
+    const int n = fstart_[size_t(ncells_)];  // the particles kept
+    if (n < f.n) this->record_lost(perm_.data() + n, size_t(f.n - n));
     resize_fields(shadow_, size_t(n), kPermuted);
     rho_prev_.resize(size_t(n));
     Real* const rho_prev = rho_prev_.data();
@@ -65,6 +64,7 @@ class CpuSolver final : public SolverBase<P, D> {
       f.rho[k] = rho_prev[k] = Real(0);  // not carried: the density sums accumulate from zero
     }
     hp_.f.swap_fields(shadow_, kPermuted);
+    if (n < f.n) resize_fields(hp_.f, size_t(n));  // the removed particles' slots
     // p and dtc are recomputed from positions every step: no need to carry them along.
   }
 

@@ -10,6 +10,7 @@
 #include "core/hd.hpp"
 #include "core/integrate.hpp"
 #include "core/interaction.hpp"
+#include "core/particle_bin.hpp"
 #include "core/particle_fields.hpp"
 #include "core/particle_view.hpp"
 
@@ -21,19 +22,17 @@ constexpr int kBlock = 256;      // everything else
 
 inline int blocks_for(int64_t n, int bs) { return int((n + bs - 1) / bs); }
 
-// Linear cell of every particle; a particle outside the domain gets 0 and raises *outside to the
-// largest such index (the CPU's reduction(max)).
+// The bin of every particle (core/particle_bin.hpp: its linear cell, or ncells for a particle to
+// remove) and its sort key (bin, id) as one 64-bit word; *lost counts the removed.
 template <class P, int D>
-__global__ void bin_kernel(FluidView<P, D> f, GridFrame<D> g, int* outside) {
+__global__ void bin_kernel(FluidView<P, D> f, GridFrame<D> g, typename P::Real rho_min, typename P::Real rho_max,
+                           int32_t ncells, int id_bits, uint64_t* keys, int* lost) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= f.n) return;
-  const auto c = P::cell_of(P::template load<D>(f.x, f.cell, i), g);
-  if (g.inside(c)) {
-    f.lin[i] = g.linear(c);
-  } else {
-    f.lin[i] = 0;
-    atomicMax(outside, i);
-  }
+  const int32_t bin = bin_of<P, D>(f, i, g, rho_min, rho_max, ncells);
+  f.lin[i] = bin;
+  keys[i] = (uint64_t(uint32_t(bin)) << id_bits) | uint64_t(f.id[i]);
+  if (bin == ncells) atomicAdd(lost, 1);
 }
 
 __global__ void iota_kernel(int32_t* out, int n) {
@@ -43,25 +42,25 @@ __global__ void iota_kernel(int32_t* out, int n) {
 
 // start[c] = first sorted particle with lin >= c (lower bound), for c = 0 .. ncells; so
 // start[c] .. start[c+1] is cell c's range and start[ncells] = n.
-__global__ void cell_start_kernel(const uint32_t* __restrict__ sorted_lin, int n, int ncells,
-                                         int32_t* __restrict__ start) {
+__global__ void cell_start_kernel(const int32_t* __restrict__ sorted_lin, int n, int ncells,
+                                  int32_t* __restrict__ start) {
   const int c = blockIdx.x * blockDim.x + threadIdx.x;
   if (c > ncells) return;
   int lo = 0, hi = n;
   while (lo < hi) {
     const int mid = lo + (hi - lo) / 2;
-    if (int(sorted_lin[mid]) < c) lo = mid + 1;
+    if (sorted_lin[mid] < c) lo = mid + 1;
     else hi = mid;
   }
   start[c] = lo;
 }
 
-// dst[k] = src[perm[k]] for every field of the list that the reorder carries (kPermuted); the
-// others are recomputed every step.
+// dst[k] = src[perm[k]] for k < dst.n, every field of the list that the reorder carries
+// (kPermuted); the others are recomputed every step.
 template <class P, int D>
 __global__ void gather_kernel(FluidView<P, D> src, FluidView<P, D> dst, const int32_t* __restrict__ perm) {
   const int k = blockIdx.x * blockDim.x + threadIdx.x;
-  if (k >= src.n) return;
+  if (k >= dst.n) return;
   const int j = perm[k];
   for_each_fluid_field<P, D>(
       [k, j](auto tag, auto* from, auto* to) {

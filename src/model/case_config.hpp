@@ -51,6 +51,8 @@ struct PhysicsSpec {
   bool wall_viscosity = false;  // artificial viscosity between fluid and wall particles (no-slip-like); off: free slip
   double wall_D = 0;           // 0: 5 |g| H_max (Monaghan 1994)
   double wall_r0_factor = 1.0; // r0 = wall_r0_factor * dx
+  double rho_min = 0;          // a particle with a density outside [rho_min, rho_max] is removed;
+  double rho_max = 0;          //   0: the defaults (see case_reader.cpp)
 };
 
 struct TimeSpec {
@@ -66,6 +68,7 @@ struct RunSpec {
   std::string precision = "double";  // double | single | grid | gridf
   std::string backend = "cpu";       // cpu | cuda
   int threads = 0;                   // 0: OpenMP default
+  double max_lost_fraction = 0.01;   // the run stops when more of the fluid particles have been removed
 };
 
 struct CaseConfig {

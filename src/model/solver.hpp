@@ -5,7 +5,9 @@
 // SolverBase (particles/solver_base.hpp).
 #include <iosfwd>
 #include <stdexcept>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "model/snapshot.hpp"
 #include "model/solver_setup.hpp"
@@ -21,6 +23,18 @@ struct PhaseTimes {
   double total() const { return search + density + forces + integrate; }
 };
 
+// A fluid particle the solver removed from the simulation during a step, with its state then
+// (absolute position, velocity, density).
+struct LostParticle {
+  enum Reason { kLeftDomain = 1, kDensityOutOfRange = 2 };
+  uint32_t id = 0;
+  Reason reason = kLeftDomain;
+  double pos[3] = {0, 0, 0};
+  double vel[3] = {0, 0, 0};
+  double rho = 0;
+};
+const char* lost_reason_text(LostParticle::Reason r);
+
 class Solver {
  public:
   virtual ~Solver() = default;
@@ -33,13 +47,17 @@ class Solver {
 
   // First part of a step, up to the force evaluation: neighbour search, density (6), EOS (14),
   // the half kick (1/2) with the previous step's dt and acceleration, momentum (7) and external
-  // forces. Returns the largest stable dt (Courant factor applied). Throws SolverError if a
-  // particle left the domain or a value is not finite.
+  // forces. Returns the largest stable dt (Courant factor applied). A fluid particle that left
+  // the domain, or whose density left [rho_min, rho_max], is removed first (take_lost() tells
+  // which); throws SolverError if a value is not finite.
   virtual double begin_step(double dt_prev) = 0;
+  // The particles removed since the last call, ordered by id (the same on every backend).
+  virtual std::vector<LostParticle> take_lost() = 0;
   // Second part: the half kick and the drift (2/2) with this step's dt.
   virtual void end_step(double dt) = 0;
 
-  // Particles in double, absolute coordinates, fluid first then boundary, each set ordered by id.
+  // Particles in double, absolute coordinates, fluid first then boundary, each set ordered by id
+  // (removed particles are missing, so ids can have gaps).
   virtual void snapshot(Snapshot& out) const = 0;
 
   // Exact state (every stored array in its own type and the current particle order), so that a
@@ -54,7 +72,11 @@ class Solver {
   virtual double bytes_per_particle() const = 0;
 };
 
-// Thrown when the simulation itself fails (instability, particle lost), not for bad input.
+inline const char* lost_reason_text(LostParticle::Reason r) {
+  return r == LostParticle::kDensityOutOfRange ? "density out of range" : "left the domain";
+}
+
+// Thrown when the simulation itself fails (instability), not for bad input.
 struct SolverError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

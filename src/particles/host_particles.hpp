@@ -52,6 +52,9 @@ struct HostParticles {
 
   Fluid f;
   Boundary b;  // fixed, sorted by cell once
+  // Fluid particles at the start (ids 0 .. n-1; boundary ids follow). Removed particles leave
+  // gaps in the ids, so this is not nf().
+  size_t n_fluid_initial = 0;
 
   size_t nf() const { return f.size(); }
   size_t nb() const { return b.size(); }
@@ -62,6 +65,7 @@ struct HostParticles {
   // ids in input order (fluid 0 .. n-1, boundary n .. n+m-1).
   void init(const SolverSetup& s, const GridFrame<D>& g) {
     const size_t n = s.n_fluid(), m = s.n_boundary();
+    n_fluid_initial = n;
     resize_fields(f, n);
     resize_fields(b, m);
     const auto fv = fluid_view();
@@ -89,6 +93,8 @@ struct HostParticles {
     }
   }
 
+  // Fluid then boundary, each in id order (the fluid's ids may have gaps where particles were
+  // removed: a counting pass over the initial ids orders them).
   void fill_snapshot(Snapshot& out, const GridFrame<D>& g, double rho0) const {
     const size_t n = nf(), m = nb();
     out.dim = D;
@@ -101,25 +107,45 @@ struct HostParticles {
     out.id.resize(n + m);
     out.type.assign(n + m, 0);
     const auto fv = fluid_view();
-    for (size_t i = 0; i < n; ++i) {
-      const size_t k = fv.id[i];
-      const auto xd = P::to_double(P::template load<D>(fv.x, fv.cell, int(i)), g);
+    std::vector<int32_t> at(n_fluid_initial, -1);
+    for (size_t i = 0; i < n; ++i) at[fv.id[i]] = int32_t(i);
+    size_t k = 0;
+    for (size_t id = 0; id < n_fluid_initial; ++id) {
+      const int32_t i = at[id];
+      if (i < 0) continue;
+      const auto xd = P::to_double(P::template load<D>(fv.x, fv.cell, i), g);
       for (int d = 0; d < D; ++d) {
         out.pos[3 * k + d] = xd[d];
         out.vel[3 * k + d] = double(fv.v[d][i]);
       }
       out.rho[k] = double(fv.rho[i]);
       out.p[k] = double(fv.p[i]);
-      out.id[k] = uint32_t(k);
+      out.id[k] = uint32_t(id);
+      ++k;
     }
     const auto bv = boundary_view();
     for (size_t i = 0; i < m; ++i) {
-      const size_t k = bv.id[i];
+      const size_t kb = n + (bv.id[i] - n_fluid_initial);
       const auto xd = P::to_double(P::template load<D>(bv.x, bv.cell, int(i)), g);
-      for (int d = 0; d < D; ++d) out.pos[3 * k + d] = xd[d];
-      out.id[k] = uint32_t(k);
-      out.type[k] = 1;
+      for (int d = 0; d < D; ++d) out.pos[3 * kb + d] = xd[d];
+      out.id[kb] = bv.id[i];
+      out.type[kb] = 1;
     }
+  }
+
+  // The fluid particle at index i as a LostParticle (absolute position in double).
+  LostParticle lost_particle(int i, const GridFrame<D>& g, LostParticle::Reason why) const {
+    const auto fv = fluid_view();
+    LostParticle lp;
+    lp.id = fv.id[i];
+    lp.reason = why;
+    const auto xd = P::to_double(P::template load<D>(fv.x, fv.cell, i), g);
+    for (int d = 0; d < D; ++d) {
+      lp.pos[d] = xd[d];
+      lp.vel[d] = double(fv.v[d][i]);
+    }
+    lp.rho = double(fv.rho[i]);
+    return lp;
   }
 
   // Bins the fixed boundary particles and sorts them by cell, once per run, for every backend:
@@ -176,18 +202,20 @@ struct HostParticles {
     Fluid::visit(put_saved, f);
     Boundary::visit(put_saved, b);
   }
-  // Reads what save wrote; every array of a set must have the same length and the counts must be
-  // the case's.
+  // Reads what save wrote. Every array of a set must have the same length; the boundary must be
+  // the case's, the fluid at most the case's (particles may have been removed), each fluid id
+  // below n_fluid_initial and present once.
   void load(std::istream& in) {
-    const size_t n = nf(), m = nb();
+    const size_t m = nb();
     Fluid lf;
     Boundary lb;
-    size_t bad_n = 0;
     auto get_saved = [&in](auto tag, auto& vec) {
       if (tag.flags & kSaved) get(in, vec, tag.name);
     };
     Fluid::visit(get_saved, lf);
     Boundary::visit(get_saved, lb);
+    const size_t n = lf.id.size();
+    size_t bad_n = 0;
     auto check = [&bad_n](size_t want) {
       return [&bad_n, want](auto tag, const auto& vec) {
         if ((tag.flags & kSaved) && vec.size() != want) ++bad_n;
@@ -195,10 +223,15 @@ struct HostParticles {
     };
     Fluid::visit(check(n), lf);
     Boundary::visit(check(m), lb);
-    if (bad_n)
+    if (bad_n || n > n_fluid_initial)
       throw std::runtime_error(fmt::format(
-          "checkpoint: {} arrays do not hold the case's {} fluid and {} boundary particles in this precision mode",
-          bad_n, n, m));
+          "checkpoint: its arrays do not hold at most the case's {} fluid and exactly its {} boundary particles in "
+          "this precision mode ({} fluid, {} arrays of the wrong length)",
+          n_fluid_initial, m, n, bad_n));
+    std::vector<char> seen(n_fluid_initial, 0);
+    for (uint32_t id : lf.id)
+      if (id >= n_fluid_initial || seen[id]++)
+        throw std::runtime_error(fmt::format("checkpoint: fluid particle id {} is out of range or repeated", id));
     f = std::move(lf);
     b = std::move(lb);
   }

@@ -7,7 +7,10 @@
 // counts. A backend supplies only the sort, density, forces and integration of a step, the
 // transfers between its own arrays and the host copy, and the bytes it holds beyond them.
 #include <cmath>
+#include <algorithm>
 #include <istream>
+#include <limits>
+#include <utility>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -17,6 +20,7 @@
 
 #include "core/constants.hpp"
 #include "core/grid_frame.hpp"
+#include "core/particle_bin.hpp"
 #include "core/precision.hpp"
 #include "model/solver.hpp"
 #include "particles/host_particles.hpp"
@@ -42,7 +46,10 @@ class SolverBase : public Solver {
         k_(Constants<Real, D>::make(s.physics)),
         rho0_(s.physics.rho0),
         ncells_(int(g_.cell_count())),
-        clock_(std::move(clock)) {
+        clock_(std::move(clock)),
+        rho_min_(Real(s.physics.rho_min)),
+        rho_max_(s.physics.rho_max < double(std::numeric_limits<Real>::max()) ? Real(s.physics.rho_max)
+                                                                              : std::numeric_limits<Real>::max()) {
     hp_.init(s, g_);
     hp_.sort_boundary(g_, bstart_);  // boundary particles never move: sorted once
   }
@@ -84,6 +91,8 @@ class SolverBase : public Solver {
     push();
   }
 
+  std::vector<LostParticle> take_lost() final { return std::exchange(lost_, {}); }
+
   PhaseTimes times() const final { return clock_->totals(); }
   void reset_times() final { clock_->reset(); }
   double bytes_per_particle() const final {
@@ -92,8 +101,8 @@ class SolverBase : public Solver {
 
  protected:
   // ---- the backend's parts --------------------------------------------------------------------
-  // Bins the fluid particles by cell and reorders them (a particle outside the domain:
-  // report_outside with its index before the reorder).
+  // Bins the fluid particles by cell (core/particle_bin.hpp) and reorders them by (cell, id);
+  // removes those of the last bin (record_lost with their indices before the reorder).
   virtual void sort() = 0;
   // Summation density, EOS, and the first half kick with dt_prev (none when dt_prev is 0).
   virtual void density(double dt_prev) = 0;
@@ -109,14 +118,19 @@ class SolverBase : public Solver {
   // Bytes the backend holds beyond hp_'s layout (scratch, shadow copies, library temporaries).
   virtual double scratch_bytes() const = 0;
 
-  // ---- shared failure reports -----------------------------------------------------------------
-  // Fluid particle i (an index into the backend's arrays, which pull copies to hp_ in order) left
-  // the domain.
-  [[noreturn]] void report_outside(int i) const {
-    pull(kSnapshot);
+  // ---- removed particles and failure reports -------------------------------------------------
+  // The fluid particles at these indices of hp_ (in the order before the reorder) are removed:
+  // each is recorded with its state and reason, in id order.
+  void record_lost(const int32_t* idx, size_t count) {
     const auto fv = hp_.fluid_view();
-    const auto xd = P::to_double(P::template load<D>(fv.x, fv.cell, i), g_);
-    throw SolverError(fmt::format("fluid particle {} left the domain at ({})", fv.id[i], format_position<D>(xd)));
+    const size_t first = lost_.size();
+    for (size_t k = 0; k < count; ++k) {
+      const int i = idx[k];
+      const bool outside = !g_.inside(P::cell_of(P::template load<D>(fv.x, fv.cell, i), g_));
+      lost_.push_back(hp_.lost_particle(i, g_, outside ? LostParticle::kLeftDomain : LostParticle::kDensityOutOfRange));
+    }
+    std::sort(lost_.begin() + std::ptrdiff_t(first), lost_.end(),
+              [](const LostParticle& a, const LostParticle& b) { return a.id < b.id; });
   }
   [[noreturn]] void report_non_finite() const {
     pull(kSaved);
@@ -138,6 +152,8 @@ class SolverBase : public Solver {
   mutable HostParticles<P, D> hp_;
   std::vector<int32_t> bstart_;  // boundary cell table (ncells_ + 1)
   std::unique_ptr<PhaseClock> clock_;
+  Real rho_min_, rho_max_;        // the density range of a fluid particle (physics.rho_min/max)
+  std::vector<LostParticle> lost_;  // removed since the last take_lost()
 };
 
 }  // namespace gridsph

@@ -44,7 +44,7 @@ void write_checkpoint(const std::string& path, const Solver& s, const LoopState&
   body.write(prec.data(), len);
   body.write(reinterpret_cast<const char*>(&dim), 4);
   for (double v : {ls.t, ls.dt_prev}) body.write(reinterpret_cast<const char*>(&v), 8);
-  for (long long v : {ls.step, ls.next_out, ls.frames}) {
+  for (long long v : {ls.step, ls.next_out, ls.frames, ls.lost}) {
     const int64_t w = v;
     body.write(reinterpret_cast<const char*>(&w), 8);
   }
@@ -96,12 +96,14 @@ LoopState read_checkpoint(const std::string& path, Solver& s) {
                      fmt::format("the checkpoint was written in {} precision, {}D; the case asks for {}, {}D", prec,
                                  dim, s.precision(), s.dim()));
   LoopState ls;
-  int64_t step = 0, next_out = 0, frames = 0;
-  if (!take(in, ls.t) || !take(in, ls.dt_prev) || !take(in, step) || !take(in, next_out) || !take(in, frames))
+  int64_t step = 0, next_out = 0, frames = 0, lost = 0;
+  if (!take(in, ls.t) || !take(in, ls.dt_prev) || !take(in, step) || !take(in, next_out) || !take(in, frames) ||
+      !take(in, lost))
     throw InputError(path, 0, "", "", "the checkpoint is truncated (loop state)");
   ls.step = step;
   ls.next_out = next_out;
   ls.frames = frames;
+  ls.lost = lost;
   try {
     s.load_state(in);
   } catch (const std::exception& e) {

@@ -22,6 +22,7 @@ struct LoopState {
   long long step = 0;
   long long next_out = 0;  // index of the next output time
   long long frames = 0;    // frames written
+  long long lost = 0;      // fluid particles removed so far
 };
 
 void write_checkpoint(const std::string& path, const Solver& s, const LoopState& ls);

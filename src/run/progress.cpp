@@ -17,7 +17,7 @@ std::string clock_text(double s) {
 Progress::Progress(bool quiet, bool tty, double t_end)
     : quiet_(quiet), tty_(tty), t_end_(t_end), start_(Clock::now()), last_(start_) {}
 
-void Progress::update(double t, long long steps, double particles) {
+void Progress::update(double t, long long steps, double particles, long long lost) {
   if (quiet_) return;
   const auto now = Clock::now();
   const double since_last = std::chrono::duration<double>(now - last_).count();
@@ -28,8 +28,9 @@ void Progress::update(double t, long long steps, double particles) {
   const double frac = t_end_ > 0 ? t / t_end_ : 0;
   const double sps = el > 0 ? double(steps) / el : 0;
   const double eta = frac > 0 ? el * (1 - frac) / frac : -1;
-  const std::string line = fmt::format("t = {:.4f} s  {:5.1f}%  {:.0f} steps/s  {:.3g} particle-steps/s  ETA {}",
-                                       t, 100 * frac, sps, sps * particles, clock_text(eta));
+  std::string line = fmt::format("t = {:.4f} s  {:5.1f}%  {:.0f} steps/s  {:.3g} particle-steps/s  ETA {}", t,
+                                 100 * frac, sps, sps * particles, clock_text(eta));
+  if (lost > 0) line += fmt::format("  lost {}", lost);
   if (tty_) {
     fmt::print(stderr, "\r{:<90}", line);
     drawn_ = true;

@@ -9,7 +9,7 @@ namespace gridsph {
 class Progress {
  public:
   Progress(bool quiet, bool tty, double t_end);
-  void update(double t, long long steps, double particles);
+  void update(double t, long long steps, double particles, long long lost = 0);
   void finish();
 
  private:

@@ -52,9 +52,15 @@ class RunOutputs {
         columns_(gauge_columns(cfg.gauges, cfg.dim)),
         pvd_((dir / "frames.pvd").string()) {}
 
-  void start_new() { gauges_.open((dir_ / "gauges.csv").string(), columns_); }
-  void continue_after(double last_out) {
+  void start_new() {
+    gauges_.open((dir_ / "gauges.csv").string(), columns_);
+    lost_.open((dir_ / "lost_particles.csv").string(), lost_columns());
+  }
+  // last_out: the last output time written; step: the checkpoint's step (the removals of that
+  // step and later are recomputed).
+  void continue_after(double last_out, long long step) {
     gauges_.open_append((dir_ / "gauges.csv").string(), columns_, last_out);
+    lost_.open_append((dir_ / "lost_particles.csv").string(), lost_columns(), double(step) - 0.5);
     if (fs::exists(pvd_.path())) {
       pvd_ = PvdWriter::load(pvd_.path());
       pvd_.truncate_after(last_out);
@@ -73,6 +79,15 @@ class RunOutputs {
     gauges_.row(measure_gauges(snap, cfg_.gauges, ctx_));
     seconds_ += since(t0);
   }
+  // lost_particles.csv: one row per removed particle (positions absolute, as in the frames;
+  // reason 1: left the domain, 2: density out of range).
+  static std::vector<std::string> lost_columns() {
+    return {"step", "t", "id", "reason", "x", "y", "z", "vx", "vy", "vz", "rho"};
+  }
+  void lost(long long step, double t, const LostParticle& p) {
+    lost_.row({double(step), t, double(p.id), double(p.reason), p.pos[0], p.pos[1], p.pos[2], p.vel[0], p.vel[1],
+               p.vel[2], p.rho});
+  }
   double seconds() const { return seconds_; }
   void add_seconds(double s) { seconds_ += s; }
 
@@ -81,7 +96,7 @@ class RunOutputs {
   const CaseConfig& cfg_;
   GaugeContext ctx_;
   std::vector<std::string> columns_;
-  CsvWriter gauges_;
+  CsvWriter gauges_, lost_;
   PvdWriter pvd_;
   double seconds_ = 0;
 };
@@ -89,14 +104,15 @@ class RunOutputs {
 // The time loop of Fig. 1 from the state `ls` until t_end, an interruption or a failure.
 class TimeLoop {
  public:
-  TimeLoop(const CaseConfig& cfg, const RunOptions& opt, Solver& solver, RunOutputs& out, LoopState& ls)
+  TimeLoop(const CaseConfig& cfg, const RunOptions& opt, Solver& solver, RunOutputs& out, LoopState& ls,
+           size_t n_fluid_initial)
       : cfg_(cfg), opt_(opt), solver_(solver), out_(out), ls_(ls), sched_(cfg.time),
-        checkpoint_((fs::path(opt.out_dir) / "checkpoint.bin").string()) {}
+        checkpoint_((fs::path(opt.out_dir) / "checkpoint.bin").string()), n_fluid_initial_(n_fluid_initial) {}
 
   RunResult run() {
     RunResult res;
     const long long step0 = ls_.step;
-    const size_t n_all = solver_.n_fluid() + solver_.n_boundary();
+    double particle_steps = 0;
     Progress progress(opt_.quiet, opt_.progress_tty && isatty(STDERR_FILENO), cfg_.time.t_end);
     const double ci = cfg_.time.checkpoint_interval;
     double next_checkpoint = ci > 0 ? (std::floor(ls_.t / ci) + 1) * ci : 0;
@@ -115,6 +131,7 @@ class TimeLoop {
         }
         // NNPS, density, EOS, kick (1/2), momentum, external forces: the state at t_n.
         const double dt_stable = solver_.begin_step(ls_.dt_prev);
+        account_lost();
         if (dt_first == 0) dt_first = dt_stable;
         if (ls_.next_out < sched_.count() && ls_.t == sched_.time(ls_.next_out)) {
           output(sched_.is_frame(ls_.next_out), fmt::format("frame_{:06d}.vtp", ls_.next_out), true);
@@ -138,7 +155,9 @@ class TimeLoop {
         ls_.t = land ? t_next : ls_.t + dt;
         ls_.dt_prev = dt;
         ++ls_.step;
-        progress.update(ls_.t, ls_.step - step0, double(n_all));
+        const double n_now = double(solver_.n_fluid() + solver_.n_boundary());
+        particle_steps += n_now;
+        progress.update(ls_.t, ls_.step - step0, n_now, ls_.lost);
         observe(step0, t_loop);
       }
     } catch (const SolverError& e) {
@@ -152,8 +171,7 @@ class TimeLoop {
     res.steps = ls_.step;
     res.t = ls_.t;
     // Counted over all particles, fluid and boundary, as DualSPHysics counts them.
-    res.particle_steps_per_s =
-        res.wall_loop_s > 0 ? double(ls_.step - step0) * double(n_all) / res.wall_loop_s : 0;
+    res.particle_steps_per_s = res.wall_loop_s > 0 ? particle_steps / res.wall_loop_s : 0;
     return res;
   }
 
@@ -175,6 +193,24 @@ class TimeLoop {
     res.exit_code = kExitInterrupted;
     res.message = fmt::format("interrupted at step {}, t = {:.9g} s; resume with: gridsph run --resume {}", ls_.step,
                               ls_.t, opt_.out_dir);
+  }
+
+  // The particles the solver removed in this begin_step go to lost_particles.csv; the run fails
+  // once more than run.max_lost_fraction of the fluid is gone.
+  void account_lost() {
+    const std::vector<LostParticle> lost = solver_.take_lost();
+    if (lost.empty()) return;
+    for (const auto& p : lost) out_.lost(ls_.step, ls_.t, p);
+    ls_.lost += (long long)lost.size();
+    const double frac = double(ls_.lost) / double(std::max<size_t>(n_fluid_initial_, 1));
+    if (frac > cfg_.run.max_lost_fraction) {
+      const LostParticle& p = lost.back();
+      throw SolverError(fmt::format(
+          "{} of {} fluid particles ({:.3g} %) have been removed, more than run.max_lost_fraction = {} allows; the "
+          "last, particle {}, {} at ({:.6g}, {:.6g}, {:.6g}) (all in lost_particles.csv)",
+          ls_.lost, n_fluid_initial_, 100 * frac, cfg_.run.max_lost_fraction, p.id, lost_reason_text(p.reason),
+          p.pos[0], p.pos[1], p.pos[2]));
+    }
   }
 
   void output(bool frame, const std::string& frame_name, bool gauges) {
@@ -206,7 +242,7 @@ class TimeLoop {
       view_snap_.t = ls_.t;
       view_snap_.step = ls_.step;
       const double el = since(t_loop);
-      o->on_snapshot(view_snap_, RunProgress{ls_.t, ls_.step, el > 0 ? double(ls_.step - step0) / el : 0, 0});
+      o->on_snapshot(view_snap_, RunProgress{ls_.t, ls_.step, el > 0 ? double(ls_.step - step0) / el : 0, ls_.lost});
     }
     o->wait_while_paused();
   }
@@ -218,6 +254,7 @@ class TimeLoop {
   LoopState& ls_;
   const OutputSchedule sched_;
   const std::string checkpoint_;
+  const size_t n_fluid_initial_;
   Snapshot snap_, view_snap_;
 };
 
@@ -241,17 +278,19 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   if (opt.resume) {
     ls = read_checkpoint((dir / "checkpoint.bin").string(), *solver);
     const OutputSchedule sched(cfg.time);
-    out.continue_after(ls.next_out > 0 ? sched.time(ls.next_out - 1) : -1.0);
+    out.continue_after(ls.next_out > 0 ? sched.time(ls.next_out - 1) : -1.0, ls.step);
   } else {
     out.start_new();
   }
   const long long step0 = ls.step;
   g_interrupt = 0;
-  RunResult res = TimeLoop(cfg, opt, *solver, out, ls).run();
+  RunResult res = TimeLoop(cfg, opt, *solver, out, ls, setup.n_fluid()).run();
   res.backend = solver->backend();
   res.precision = solver->precision();
   res.threads = setup.threads;
   res.fluid = solver->n_fluid();
+  res.fluid_initial = setup.n_fluid();
+  res.particles_lost = ls.lost;
   res.boundary = solver->n_boundary();
   res.wall_total_s = since(t_start);
 

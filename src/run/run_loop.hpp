@@ -31,7 +31,9 @@ struct RunResult {
   std::string message;
   std::string backend, precision;
   int threads = 0;
-  size_t fluid = 0, boundary = 0;
+  size_t fluid = 0, boundary = 0;  // at the end of the run
+  size_t fluid_initial = 0;
+  long long particles_lost = 0;     // fluid particles removed (lost_particles.csv)
   long long steps = 0;
   double t = 0;
   double wall_loop_s = 0;      // the simulation loop (the paper's "elapsed time")

@@ -19,7 +19,7 @@ void write_run_json(const std::string& dir, const CaseConfig& cfg, const SolverS
   j["precision"] = res.precision;
   j["backend"] = res.backend;
   j["threads"] = res.threads;
-  j["particles"] = {{"fluid", res.fluid}, {"boundary", res.boundary}};
+  j["particles"] = {{"fluid", res.fluid}, {"boundary", res.boundary}, {"fluid_initial", res.fluid_initial}};
   j["h"] = setup.physics.h;
   j["c0"] = setup.physics.c0;
   j["mass"] = setup.physics.mass;
@@ -41,7 +41,8 @@ void write_run_json(const std::string& dir, const CaseConfig& cfg, const SolverS
   j["fluid_particle_steps_per_s"] =
       res.wall_loop_s > 0 ? double(facts.steps_this_run) * double(res.fluid) / res.wall_loop_s : 0;
   j["bytes_per_particle"] = solver.bytes_per_particle();
-  j["particles_lost"] = res.status == "failed" && res.message.find("left the domain") != std::string::npos ? 1 : 0;
+  j["particles_lost"] = res.particles_lost;
+  j["max_lost_fraction"] = cfg.run.max_lost_fraction;
   j["status"] = res.status;
   j["exit_code"] = res.exit_code;
   j["message"] = res.message;
@@ -51,8 +52,11 @@ void write_run_json(const std::string& dir, const CaseConfig& cfg, const SolverS
 void print_run_summary(const RunResult& res, const RunFacts& facts, const std::string& dir, bool quiet) {
   if (quiet && res.exit_code == kExitCompleted) return;
   if (res.exit_code == kExitCompleted)
-    fmt::print(stderr, "gridsph: completed {} steps to t = {:.6g} s in {:.2f} s ({:.3g} particle-steps/s); output in {}\n",
-               facts.steps_this_run, res.t, res.wall_loop_s, res.particle_steps_per_s, dir);
+    fmt::print(stderr, "gridsph: completed {} steps to t = {:.6g} s in {:.2f} s ({:.3g} particle-steps/s){}; output in {}\n",
+               facts.steps_this_run, res.t, res.wall_loop_s, res.particle_steps_per_s,
+               res.particles_lost > 0 ? fmt::format(", {} particles removed (lost_particles.csv)", res.particles_lost)
+                                      : std::string(),
+               dir);
   else
     fmt::print(stderr, "gridsph: {}: {}\n", res.status, res.message);
 }

@@ -194,27 +194,43 @@ TEST_P(CudaBackend, CheckpointsMoveBetweenBackends) {
   EXPECT_TRUE(state_of(*cpu2) == from_gpu) << describe(c);
 }
 
-TEST_P(CudaBackend, ParticleLeavingTheDomainFailsLikeCpu) {
+// A particle that leaves the domain is removed and reported with its state, identically (ids,
+// reasons) on both backends, and the run goes on with the rest.
+TEST_P(CudaBackend, ParticleLeavingTheDomainIsRemovedLikeOnCpu) {
   const Combo c = GetParam();
   SolverSetup s = small_case(c.dim);
   s.fluid_vel.assign(s.fluid_pos.size(), 0.0);
   s.fluid_vel[0] = -1000.0;  // particle 0 crosses the lower x face (0.02 m away) in one step
-  std::string msg_cpu, msg_gpu;
+  s.fluid_vel[size_t(5 * c.dim)] = -1000.0;  // and particle 5
+  std::vector<LostParticle> lost[2];
+  Snapshot after[2];
+  int k = 0;
   for (const char* backend : {"cpu", "cuda"}) {
     auto solver = make_solver(s, backend, c.mode);
     solver->begin_step(0);
+    EXPECT_TRUE(solver->take_lost().empty()) << backend;
     solver->end_step(kDt);
-    try {
+    solver->begin_step(kDt);
+    lost[k] = solver->take_lost();
+    EXPECT_EQ(solver->n_fluid(), s.n_fluid() - 2) << backend << " " << describe(c);
+    for (int step = 0; step < 5; ++step) {
+      solver->end_step(kDt);
       solver->begin_step(kDt);
-      ADD_FAILURE() << backend << " " << describe(c) << ": no error for a particle outside the domain";
-    } catch (const SolverError& e) {
-      (std::string(backend) == "cpu" ? msg_cpu : msg_gpu) = e.what();
     }
+    EXPECT_TRUE(solver->take_lost().empty()) << backend;
+    after[k++] = snap_of(*solver);
   }
-  EXPECT_NE(msg_gpu.find("fluid particle 0 left the domain at ("), std::string::npos) << msg_gpu;
-  // The position (6 digits) can only differ by the backends' round-off; in double it cannot show.
-  if (c.mode == "double") EXPECT_EQ(msg_gpu, msg_cpu);
-  else EXPECT_EQ(msg_gpu.substr(0, msg_gpu.find(" at (")), msg_cpu.substr(0, msg_cpu.find(" at (")));
+  for (int b = 0; b < 2; ++b) {
+    ASSERT_EQ(lost[b].size(), 2u) << describe(c);
+    EXPECT_EQ(lost[b][0].id, 0u);
+    EXPECT_EQ(lost[b][1].id, 5u);
+    EXPECT_EQ(lost[b][0].reason, LostParticle::kLeftDomain);
+    EXPECT_LT(lost[b][0].pos[0], s.grid_origin[0]);
+    EXPECT_NEAR(lost[b][0].vel[0], -1000.0, 1e-3);
+  }
+  EXPECT_EQ(lost[0][0].pos[0], lost[1][0].pos[0]) << "the drift is the same arithmetic on both";
+  EXPECT_EQ(after[0].id, after[1].id);
+  EXPECT_LT(rms_position_difference(after[0], after[1]) / s.physics.dx, c.mode == "double" ? 1e-9 : 1e-3);
 }
 
 TEST_P(CudaBackend, ReportsPhaseTimesAndStorage) {
