@@ -7,6 +7,7 @@
 #include "case/reference_cases.hpp"
 #include "case/input_error.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "model/precision_names.hpp"
 #include "run/bench_runner.hpp"
 
@@ -14,9 +15,10 @@ namespace gridsph::app {
 
 namespace {
 struct BenchArgs {
-  std::string case_path, precision, backend, reference;
-  double particles = 0, h_factor = 0;
-  int threads = -1, steps = -1, warmup = -1;
+  std::string case_path, precision, reference;
+  CommonRunOptions common;  // backend and threads (precision is a list here)
+  std::optional<double> particles, h_factor;
+  std::optional<int> steps, warmup;
   bool json = false;
   std::vector<std::string> sets;
 };
@@ -41,18 +43,24 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--particles,-n", a->particles,
                   "About this many particles (fluid + boundary), by scaling resolution.dx; omitted: the case's dx");
   cmd->add_option("--precision,-p", a->precision, "double | single | grid | gridf | all (or a comma list)");
-  cmd->add_option("--backend,-b", a->backend, "cpu | cuda (overrides run.backend)");
-  cmd->add_option("--threads,-j", a->threads, "OpenMP threads (overrides run.threads; 0: all)");
+  cmd->add_option("--backend,-b", a->common.backend, "cpu | cuda (overrides run.backend)");
+  cmd->add_option("--threads,-j", a->common.threads, "OpenMP threads (overrides run.threads; 0: all)");
   cmd->add_option("--steps,-k", a->steps, "Timed steps (default 100, fewer above 3e5 particles)");
   cmd->add_option("--warmup,-w", a->warmup, "Untimed steps first (default 20, fewer above 3e5 particles)");
   cmd->add_option("--h-factor", a->h_factor, "h = F dx (overrides resolution.h_factor; DualSPHysics: 1.414)");
   cmd->add_option("--set", a->sets, "Override a case key, e.g. --set physics.alpha=0.5 (repeatable)");
   cmd->add_flag("--json", a->json, "Also print one JSON object on the last line of stdout");
   cmd->callback([a] {
+    a->common.check();
+    check_positive("--particles", a->particles);
+    check_positive("--h-factor", a->h_factor);  // its range is the case key's, checked by the reader
+    check_at_least("--steps", a->steps, 1);
+    check_at_least("--warmup", a->warmup, 0);
+    if (!a->precision.empty() && a->precision != "all")
+      for (const auto& m : split_modes(a->precision)) check_mode("--precision", m);
     std::vector<std::string> sets = a->sets;
-    if (a->h_factor > 0) sets.push_back(fmt::format("resolution.h_factor={:.17g}", a->h_factor));
-    if (!a->backend.empty()) sets.push_back("run.backend=\"" + a->backend + "\"");
-    if (a->threads >= 0) sets.push_back(fmt::format("run.threads={}", a->threads));
+    if (a->h_factor) sets.push_back(fmt::format("resolution.h_factor={:.17g}", *a->h_factor));
+    a->common.add_sets(sets);
     CaseLoader load;
     if (!a->reference.empty()) {
       if (!a->case_path.empty())
@@ -62,22 +70,20 @@ void add_bench_command(CLI::App& app) {
       load = case_loader(a->case_path, sets);
     }
     CaseConfig cfg = load({});
-    if (a->steps == 0 || a->steps < -1) throw std::invalid_argument("--steps must be at least 1");
-    if (a->warmup < -1) throw std::invalid_argument("--warmup must not be negative");
 
     BenchOptions opt;
     opt.precisions = split_modes(a->precision);
-    opt.steps = a->steps;
-    opt.warmup = a->warmup;
+    opt.steps = a->steps.value_or(-1);
+    opt.warmup = a->warmup.value_or(-1);
     int builds = 0;
-    if (a->particles > 0) {
-      ScaledCase sc = scale_case_to_particles(load, a->particles);
+    if (a->particles) {
+      ScaledCase sc = scale_case_to_particles(load, *a->particles);
       cfg = sc.cfg;
       builds = sc.builds;
     }
     const auto results = run_bench(cfg, opt);
-    if (a->particles > 0)
-      fmt::print("requested   {:.0f} particles: dx scaled from the case's in {} particle builds\n", a->particles,
+    if (a->particles)
+      fmt::print("requested   {:.0f} particles: dx scaled from the case's in {} particle builds\n", *a->particles,
                  builds);
     for (const auto& r : results) fmt::print("{}", format_bench(r));
     if (results.size() > 1) fmt::print("ratios (measured in this one run, interleaved)\n{}", format_ratios(results));

@@ -9,6 +9,7 @@
 
 #include "case/input_error.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "run/compare_run.hpp"
 #include "run/run_loop.hpp"
 
@@ -18,11 +19,12 @@ namespace gridsph::app {
 
 namespace {
 struct CompareArgs {
-  std::string case_path, backend, out_dir, reference, validation, plot_time;
+  std::string case_path, out_dir, reference, validation;
+  std::optional<double> plot_time;
+  CommonRunOptions common;
   std::vector<std::string> modes{"double", "grid", "single"};
   std::vector<std::string> sets;
-  int threads = -1, repeat = 1;
-  double t_end = 0;
+  std::optional<int> repeat;
   bool plots = true, overwrite = false, quiet = false;
 };
 
@@ -63,12 +65,11 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--modes,-m", args->modes, "Comma-separated modes (double is always run first, as the reference)")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--backend,-b", args->backend, "cpu | cuda (overrides run.backend)");
-  cmd->add_option("--threads,-j", args->threads, "OpenMP threads (overrides run.threads; 0: all)");
-  cmd->add_option("--t-end", args->t_end, "End time in seconds (overrides time.t_end)");
-  cmd->add_option("--out,-o", args->out_dir, "Output folder (default: runs/compare_<case name>)");
-  cmd->add_option("--repeat,-r", args->repeat, "Runs per mode, alternating modes; elapsed time is the median")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--backend,-b", args->common.backend, "cpu | cuda (overrides run.backend)");
+  cmd->add_option("--threads,-j", args->common.threads, "OpenMP threads (overrides run.threads; 0: all)");
+  cmd->add_option("--t-end", args->common.t_end, "End time in seconds (overrides time.t_end)");
+  auto* out_opt = cmd->add_option("--out,-o", args->out_dir, "Output folder (default: runs/compare_<case name>)");
+  cmd->add_option("--repeat,-r", args->repeat, "Runs per mode, alternating modes; elapsed time is the median (default 1)");
   cmd->add_option("--set", args->sets, "Override a case key, e.g. --set resolution.dx=0.001 (repeatable)");
   cmd->add_option("--reference", args->reference,
                   "Compare against the gauges.csv of this run folder instead of this comparison's double run "
@@ -79,11 +80,16 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--plot-time", args->plot_time, "Time of the particle-distribution figure (default: last frame)");
   cmd->add_flag("--overwrite", args->overwrite, "Replace an existing compare folder");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress lines");
-  cmd->callback([args, plots_flag] {
+  cmd->callback([args, plots_flag, out_opt] {
+    args->common.check();
+    for (const auto& m : args->modes) check_mode("--modes", m);
+    if (args->modes.empty()) bad_option("--modes", "\"\"", "must name at least one mode");
+    check_at_least("--repeat", args->repeat, 1);
+    if (args->plot_time && !(std::isfinite(*args->plot_time) && *args->plot_time >= 0))
+      bad_option("--plot-time", option_text(*args->plot_time), "must be a finite time >= 0");
+    if (out_opt->count() && args->out_dir.empty()) bad_option("--out", "\"\"", "must name a folder");
     std::vector<std::string> sets = args->sets;
-    if (!args->backend.empty()) sets.push_back("run.backend=\"" + args->backend + "\"");
-    if (args->threads >= 0) sets.push_back(fmt::format("run.threads={}", args->threads));
-    if (args->t_end > 0) sets.push_back(fmt::format("time.t_end={:.17g}", args->t_end));
+    args->common.add_sets(sets);
     const CaseConfig cfg = load_case(args->case_path, sets);
     if (!args->reference.empty() && !fs::exists(fs::path(args->reference) / "gauges.csv"))
       throw InputError(args->reference, 0, "--reference", args->reference, "the folder holds no gauges.csv");
@@ -91,7 +97,7 @@ void add_compare_command(CLI::App& app) {
     CompareOptions opt;
     opt.modes = args->modes;
     opt.out_dir = args->out_dir.empty() ? "runs/compare_" + cfg.name : args->out_dir;
-    opt.repeat = args->repeat;
+    opt.repeat = args->repeat.value_or(1);
     opt.overwrite = args->overwrite;
     opt.reference_dir = args->reference;
     if (!args->quiet) opt.log = [](const std::string& s) { fmt::print(stderr, "{}\n", s); };
@@ -123,7 +129,7 @@ void add_compare_command(CLI::App& app) {
     }
     std::string command = "/usr/bin/python3 " + shell_quote(script) + " " + shell_quote(opt.out_dir);
     if (!args->validation.empty()) command += " --validation " + shell_quote(args->validation);
-    if (!args->plot_time.empty()) command += " --time " + shell_quote(args->plot_time);
+    if (args->plot_time) command += " --time " + shell_quote(fmt::format("{}", *args->plot_time));
     if (!args->quiet) fmt::print(stderr, "gridsph compare: {}\n", command);
     const int rc = std::system(command.c_str());
     if (rc != 0) {

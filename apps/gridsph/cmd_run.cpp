@@ -6,17 +6,17 @@
 #include "case/case_reader.hpp"
 #include "case/input_error.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "run/run_loop.hpp"
 
 namespace gridsph::app {
 
 namespace {
 struct RunArgs {
-  std::string case_path, precision, backend, out_dir, resume_dir;
-  int threads = -1;
-  double t_end = 0;
+  std::string case_path, out_dir, resume_dir;
+  CommonRunOptions common;
   bool overwrite = false, quiet = false;
-  long long max_steps = -1;
+  std::optional<long long> max_steps;
   std::vector<std::string> sets;
 };
 }  // namespace
@@ -25,26 +25,27 @@ void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("run", "Run a case (default: the built-in 2D dam break of the paper)");
   cmd->add_option("case", args->case_path, "Case file (TOML); omitted: the built-in 2D dam break");
-  cmd->add_option("--precision,-p", args->precision, "double | single | grid | gridf (overrides run.precision)");
-  cmd->add_option("--backend,-b", args->backend, "cpu | cuda (overrides run.backend)");
-  cmd->add_option("--threads,-j", args->threads, "OpenMP threads (overrides run.threads; 0: all)");
-  cmd->add_option("--out,-o", args->out_dir, "Output folder (default: runs/<case name>)");
-  cmd->add_option("--t-end", args->t_end, "End time in seconds (overrides time.t_end)");
+  cmd->add_option("--precision,-p", args->common.precision,
+                  precision_names_text() + " (overrides run.precision)");
+  cmd->add_option("--backend,-b", args->common.backend, "cpu | cuda (overrides run.backend)");
+  cmd->add_option("--threads,-j", args->common.threads, "OpenMP threads (overrides run.threads; 0: all)");
+  auto* out_opt = cmd->add_option("--out,-o", args->out_dir, "Output folder (default: runs/<case name>)");
+  cmd->add_option("--t-end", args->common.t_end, "End time in seconds (overrides time.t_end)");
   cmd->add_option("--set", args->sets, "Override a case key, e.g. --set resolution.dx=0.001 (repeatable)");
   cmd->add_flag("--overwrite", args->overwrite, "Replace an existing output folder");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress and no summary line");
   cmd->add_option("--resume", args->resume_dir, "Continue the interrupted run in this folder from its checkpoint");
   cmd->add_option("--max-steps", args->max_steps, "Stop after this many steps as if interrupted (checkpoint written)");
-  cmd->callback([args] {
+  cmd->callback([args, out_opt] {
+    args->common.check();
+    check_at_least("--max-steps", args->max_steps, 0);
+    if (out_opt->count() && args->out_dir.empty()) bad_option("--out", "\"\"", "must name a folder");
     std::vector<std::string> sets = args->sets;
-    if (!args->precision.empty()) sets.push_back("run.precision=\"" + args->precision + "\"");
-    if (!args->backend.empty()) sets.push_back("run.backend=\"" + args->backend + "\"");
-    if (args->threads >= 0) sets.push_back(fmt::format("run.threads={}", args->threads));
-    if (args->t_end > 0) sets.push_back(fmt::format("time.t_end={:.17g}", args->t_end));
+    args->common.add_sets(sets);
     RunOptions opt;
     opt.overwrite = args->overwrite;
     opt.quiet = args->quiet;
-    opt.max_steps = args->max_steps;
+    opt.max_steps = args->max_steps.value_or(-1);
     CaseConfig cfg;
     if (!args->resume_dir.empty()) {
       if (!args->case_path.empty())
