@@ -27,7 +27,7 @@ void add_check_command(CLI::App& app) {
                setup.cell_size, setup.ncell[0], setup.ncell[1], setup.ncell[2]);
     fmt::print("c0          {:.6g} m/s, B = {:.6g} Pa, mass = {:.6g}\n", s.c0, s.B, s.mass);
     fmt::print("dt          about {:.3g} s (Courant {}), about {:.0f} steps to t_end = {} s\n", s.dt_estimate,
-               cfg.time.courant, cfg.time.t_end / s.dt_estimate, cfg.time.t_end);
+               cfg.time.courant, s.steps_estimate, cfg.time.t_end);
     fmt::print("memory      about {:.1f} MiB\n", s.memory_bytes / (1024.0 * 1024.0));
     fmt::print("output      every {} s, a frame every {} outputs\n", cfg.time.output_interval, cfg.time.frame_every);
   });

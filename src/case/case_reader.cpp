@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "case/case_geometry.hpp"
+#include "case/case_limits.hpp"
 #include "case/case_overrides.hpp"
 #include "case/case_schema.hpp"
 #include "case/toml_context.hpp"
@@ -272,8 +274,16 @@ void check_geometry(const TomlContext& ctx, const toml::table& root, const CaseC
     if (!box_inside(c.walls[i], c.domain, c.dim))
       walls[i].fail("max", "wall box lies outside the domain " + vec_text(c.domain.min, c.dim) + " .. " +
                                vec_text(c.domain.max, c.dim));
+  // The search grid: 32-bit cell indices (the lost bin ncells included), and its tables in memory.
+  double per_axis[3] = {1, 1, 1};
+  const double cells = search_cell_count(c, per_axis);
+  if (cells > double(std::numeric_limits<int32_t>::max() - 2)) {
+    View d(ctx, section(root, "domain"), "domain");
+    d.fail("max", fmt::format("the domain needs {:.3g} search cells of 2h (at most 2^31 - 2): use a smaller "
+                              "domain or a larger dx", cells));
+  }
   double n = estimate_particle_count(c);
-  double need = n * kBytesPerParticle, avail = available_memory_bytes();
+  double need = n * kBytesPerParticle + cells * 16.0, avail = available_memory_bytes();
   if (need > avail) {
     View r(ctx, section(root, "resolution"), "resolution");
     r.fail("dx", fmt::format("the case needs about {:.3g} particles, {:.3g} GB at ~{} bytes each, but only "
@@ -323,6 +333,7 @@ CaseConfig validate(const toml::table& root, const TomlContext& ctx) {
   read_run(View(ctx, section(root, "run"), "run"), c.run);
   read_gauges(ctx, root, c);
   check_geometry(ctx, root, c);
+  check_mode_represents_case(c, c.run.precision);
   return c;
 }
 

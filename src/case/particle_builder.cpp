@@ -197,7 +197,8 @@ CaseSummary summarize(const CaseConfig& c, const SolverSetup& s, double bytes_pe
   r.c0 = s.physics.c0;
   r.B = s.physics.B;
   r.mass = s.physics.mass;
-  r.dt_estimate = c.time.dt > 0 ? c.time.dt : c.time.courant * r.h / r.c0;
+  r.dt_estimate = c.time.dt > 0 ? c.time.dt : c.time.courant * r.h / (r.c0 * (1 + 0.6 * s.physics.alpha));
+  r.steps_estimate = std::ceil(c.time.t_end / r.dt_estimate) + std::floor(c.time.t_end / c.time.output_interval);
   r.memory_bytes = double(r.n_fluid + r.n_boundary) * bytes_per_particle;
   return r;
 }

@@ -1,5 +1,7 @@
 #include "io/csv_writer.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -132,8 +134,17 @@ void CsvWriter::row(const std::vector<double>& values) {
     fmt::format_to(std::back_inserter(line), "{}", values[i]);  // shortest round-trip form
   }
   line += '\n';
-  if (std::fputs(line.c_str(), f_) < 0 || std::fflush(f_) != 0)
-    throw std::runtime_error(fmt::format("cannot write {}: {}", path_, std::strerror(errno)));
+  const long before = std::ftell(f_);
+  if (std::fputs(line.c_str(), f_) < 0 || std::fflush(f_) != 0) {
+    const int err = errno;
+    // No half row is left behind (disk full, file size limit): the file ends after the last
+    // complete row, as before this call.
+    if (before >= 0 && ftruncate(fileno(f_), before) == 0) {
+      std::clearerr(f_);
+      std::fseek(f_, before, SEEK_SET);
+    }
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path_, std::strerror(err)));
+  }
 }
 
 void CsvWriter::close() {

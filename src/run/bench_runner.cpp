@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "case/builtin_cases.hpp"
+#include "case/case_limits.hpp"
 #include "case/case_reader.hpp"
 #include "case/particle_builder.hpp"
 
@@ -93,6 +94,7 @@ std::vector<BenchResult> run_bench(const CaseConfig& cfg_in, const BenchOptions&
   if (opt.h_factor > 0) cfg.h_factor = opt.h_factor;
   std::vector<std::string> modes = opt.precisions;
   if (modes.empty()) modes.push_back(cfg.run.precision);
+  for (const auto& m : modes) check_mode_represents_case(cfg, m);
 
   const SolverSetup setup = build_setup(cfg);
   const double n_all = double(setup.n_fluid() + setup.n_boundary());

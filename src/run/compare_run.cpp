@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "case/case_limits.hpp"
 #include "case/input_error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
@@ -186,6 +187,7 @@ CompareResult run_compare(const CaseConfig& cfg_in, const CompareOptions& opt) {
     throw InputError(cfg_in.source, 0, "gauges.a", "", "compare needs the length scale a > 0 (the front Z = x_front/a)");
   if (opt.repeat < 1) throw InputError("--repeat", 0, "--repeat", std::to_string(opt.repeat), "must be >= 1");
   const auto modes = compare_mode_order(opt.modes);
+  for (const auto& m : modes) check_mode_represents_case(cfg_in, m);  // before anything runs
   prepare_compare_dir(opt);
   const fs::path out(opt.out_dir);
   {

@@ -160,14 +160,16 @@ class TimeLoop {
         progress.update(ls_.t, ls_.step - step0, n_now, ls_.lost);
         observe(step0, t_loop);
       }
+      if (res.status == "completed") checkpoint();
     } catch (const SolverError& e) {
-      res.status = "failed";
-      res.exit_code = kExitFailed;
-      res.message = fmt::format("step {}, t = {:.9g} s: {}", ls_.step, ls_.t, e.what());
+      fail(res, e.what());
+    } catch (const std::exception& e) {
+      // An output that cannot be written (disk full, quota, a vanished folder): what was written
+      // before is complete (rows are flushed one by one, frames and checkpoints are atomic).
+      fail(res, std::string("writing the output failed: ") + e.what());
     }
     res.wall_loop_s = since(t_loop);
     progress.finish();
-    if (res.status == "completed") checkpoint();
     res.steps = ls_.step;
     res.t = ls_.t;
     // Counted over all particles, fluid and boundary, as DualSPHysics counts them.
@@ -176,6 +178,12 @@ class TimeLoop {
   }
 
  private:
+  void fail(RunResult& res, const std::string& why) {
+    res.status = "failed";
+    res.exit_code = kExitFailed;
+    res.message = fmt::format("step {}, t = {:.9g} s: {}", ls_.step, ls_.t, why);
+  }
+
   bool stop_requested(long long step0) {
     if (g_interrupt.load() > 0) return true;
     if (opt_.max_steps >= 0 && ls_.step - step0 >= opt_.max_steps) return true;
@@ -299,7 +307,13 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   facts.frames = ls.frames;
   facts.output_seconds = out.seconds();
   facts.resumed = opt.resume;
-  write_run_json(opt.out_dir, cfg, setup, *solver, res, facts);
+  try {
+    write_run_json(opt.out_dir, cfg, setup, *solver, res, facts);
+  } catch (const std::exception& e) {
+    res.status = "failed";
+    res.exit_code = kExitFailed;
+    res.message += (res.message.empty() ? "" : "; ") + std::string("run.json could not be written: ") + e.what();
+  }
   print_run_summary(res, facts, opt.out_dir, opt.quiet);
   return res;
 }
