@@ -13,6 +13,7 @@ option(GRIDSPH_CUDA "Build the CUDA backend (needs nvcc; runs only where a GPU i
 option(GRIDSPH_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 option(GRIDSPH_TESTS "Build the tests" ON)
 option(GRIDSPH_BENCH "Build the micro-benchmarks (Google Benchmark)" ON)
+option(GRIDSPH_CUDA_EMULATION "Build the emulated CUDA device (CUDA runtime and CUB on the host, for GPU-less CI)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
@@ -70,4 +71,8 @@ if(GRIDSPH_TESTS)
 endif()
 if(GRIDSPH_BENCH)
   add_subdirectory(bench)
+endif()
+# After enable_testing(): its tests register with ctest.
+if(GRIDSPH_CUDA_EMULATION)
+  add_subdirectory(src/cuda/emu)
 endif()
