@@ -14,3 +14,26 @@ target_include_directories(gridsph_cuda_emu_runtime PUBLIC ${CMAKE_CURRENT_SOURC
 target_compile_features(gridsph_cuda_emu_runtime PUBLIC cxx_std_20)
 target_link_libraries(gridsph_cuda_emu_runtime PRIVATE OpenMP::OpenMP_CXX)
 gridsph_warnings(gridsph_cuda_emu_runtime)
+
+if(GRIDSPH_TESTS)
+  # cuda/launch.cuh must compile under nvcc too (the GPU build), and the stand-in headers must
+  # refuse to be part of one. Only compiled, never run: no GPU needed.
+  if(CMAKE_CUDA_COMPILER)
+    set(GRIDSPH_EMU_NVCC ${CMAKE_CUDA_COMPILER})
+  else()
+    find_program(GRIDSPH_EMU_NVCC nvcc HINTS /usr/local/cuda/bin)
+  endif()
+  if(GRIDSPH_EMU_NVCC)
+    set(_check ${CMAKE_CURRENT_SOURCE_DIR}/tests/launch_nvcc_check.cu)
+    add_test(NAME CudaEmuLaunchHelperCompilesUnderNvcc
+             COMMAND ${GRIDSPH_EMU_NVCC} -std=c++17 --expt-relaxed-constexpr -Xcompiler=-Wall,-Wextra,-Werror
+                     -I${PROJECT_SOURCE_DIR}/src -c ${_check}
+                     -o ${CMAKE_CURRENT_BINARY_DIR}/launch_nvcc_check.o)
+    add_test(NAME CudaEmuHeadersRefuseNvcc
+             COMMAND ${GRIDSPH_EMU_NVCC} -std=c++17 -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/src -c ${_check}
+                     -o ${CMAKE_CURRENT_BINARY_DIR}/launch_nvcc_refused.o)
+    set_tests_properties(CudaEmuLaunchHelperCompilesUnderNvcc CudaEmuHeadersRefuseNvcc PROPERTIES TIMEOUT 300)
+    set_tests_properties(CudaEmuHeadersRefuseNvcc PROPERTIES
+      PASS_REGULAR_EXPRESSION "must not be on an nvcc include path")
+  endif()
+endif()
