@@ -16,6 +16,20 @@ target_link_libraries(gridsph_cuda_emu_runtime PRIVATE OpenMP::OpenMP_CXX)
 gridsph_warnings(gridsph_cuda_emu_runtime)
 
 if(GRIDSPH_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(gridsph_emu_runtime_tests
+    tests/emu_runtime_test.cpp
+    tests/emu_launch_test.cpp
+    tests/emu_memory_test.cpp
+    tests/emu_cub_test.cpp
+    tests/emu_death_test.cpp)
+  # gridsph_core for src/ on the include path (cuda/launch.cuh).
+  target_link_libraries(gridsph_emu_runtime_tests PRIVATE gridsph_cuda_emu_runtime gridsph_core OpenMP::OpenMP_CXX
+                        GTest::gtest_main)
+  gridsph_warnings(gridsph_emu_runtime_tests)
+  gtest_discover_tests(gridsph_emu_runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
   # cuda/launch.cuh must compile under nvcc too (the GPU build), and the stand-in headers must
   # refuse to be part of one. Only compiled, never run: no GPU needed.
   if(CMAKE_CUDA_COMPILER)
