@@ -11,6 +11,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <vector>
 
 #include "gridsph_emu/checks.hpp"
 
@@ -30,6 +31,8 @@ enum class MemKind { device, pinned };
 // One cudaMalloc / cudaMallocHost: its own mapping of whole pages, the data right-aligned (to 256
 // bytes, CUDA's alignment) against a trailing guard page that is never accessible, so a read or
 // write just past the end faults. The bytes between the pages' edges and the data are canaries.
+// A device allocation's data pages are accessible only while `open`: during the emulation's own
+// work on it, never while host code runs.
 struct Allocation {
   uintptr_t map = 0;      // start of the mapping
   size_t map_bytes = 0;   // data pages + guard page
@@ -37,6 +40,7 @@ struct Allocation {
   size_t bytes = 0;       // what was asked for
   MemKind kind = MemKind::device;
   bool freed = false;     // in quarantine: the whole mapping inaccessible, pages released
+  std::atomic<bool> open{false};  // set by kernel threads too (the fault handler)
   uintptr_t guard() const;  // start of the guard page = end of the data pages
 };
 
@@ -52,13 +56,17 @@ constexpr unsigned kMaxGridDim[3] = {2147483647u, 65535u, 65535u};
 struct Device {
   std::recursive_mutex mutex;
   std::map<uintptr_t, Allocation> allocs;  // by mapping start: live and quarantined
+  std::vector<Allocation*> live;           // the live ones, for the checks after each operation
   std::deque<uintptr_t> quarantine;        // freed mappings, oldest first
   size_t quarantine_bytes = 0;
-  int open_all = 0;                        // DeviceAccess nesting: device memory accessible
+  int access_depth = 0;                    // DeviceAccess nesting
   std::set<CUstream_st*> streams;
   std::set<CUevent_st*> events;
   Stats stats;
   std::atomic<std::uint64_t> seed;
+  // Device pages closed to host code outside the emulation's work; GRIDSPH_EMU_PROTECT=0 leaves
+  // them open (faster: no mprotect per operation; host access to device memory goes unnoticed).
+  const bool protect_host;
   Device();
 };
 
@@ -68,14 +76,20 @@ Device& device();
 
 // ---- allocations (memory.cpp); the mutex must be held ----------------------------------------
 // The allocation whose mapping (guard page included) contains `p`, live or freed, or null.
-const Allocation* find_allocation(uintptr_t p);
+Allocation* find_allocation(uintptr_t p);
 cudaError_t allocate(const char* op, void** out, size_t bytes, MemKind kind);
 cudaError_t release(const char* op, void* p, MemKind kind);
-// Makes one device allocation's data pages accessible or not (pinned ones always are).
-void set_accessible(const Allocation& a, bool accessible);
-// Aborts with a message when a canary of a live allocation was overwritten; `who` is the kernel
-// name or the operation that found it.
-void check_canaries(const char* who);
+// Makes a live device allocation's data pages accessible until close_open() (pinned ones always
+// are). Async-signal-safe: the fault handler calls it for device work that reaches an allocation
+// nobody opened for it.
+void open_allocation(Allocation& a);
+// After an operation: aborts with a message if a canary of an open device allocation or of a
+// pinned one was overwritten (`who` names the operation), then closes the open allocations.
+void check_and_close(const char* who);
+
+// Whether this thread is doing the emulated device's work (a kernel, a CUB algorithm): its faults
+// on closed device allocations open them instead of reporting host access.
+inline thread_local bool t_device_work = false;
 
 // [ptr, ptr + bytes) lies inside one live allocation (checks.cpp); `what` names it in the message.
 cudaError_t check_inside(const char* op, const char* what, const void* ptr, size_t bytes);
@@ -91,8 +105,8 @@ void set_last_error(cudaError_t e);
 // runtime); `op` names the runtime call.
 void refuse_in_kernel(const char* op);
 
-// Makes the data pages of up to two device allocations accessible for one copy; `all` opened
-// by a DeviceAccess already covers them. The mutex must be held.
+// Makes the data pages of up to two allocations accessible for one copy or fill, and closes
+// what it opened. The mutex must be held.
 class Window {
  public:
   Window(const Allocation* a, const Allocation* b);
@@ -101,7 +115,7 @@ class Window {
   Window& operator=(const Window&) = delete;
 
  private:
-  const Allocation* open_[2] = {nullptr, nullptr};
+  Allocation* opened_[2] = {nullptr, nullptr};
 };
 
 // The SIGSEGV handler (signal.cpp): installed with the first allocation.

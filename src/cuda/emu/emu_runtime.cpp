@@ -114,9 +114,14 @@ cudaError_t bad_event(const char* op, cudaEvent_t e) {
               static_cast<void*>(e));
 }
 
+bool protection_wanted() {
+  const char* s = std::getenv("GRIDSPH_EMU_PROTECT");
+  return s == nullptr || std::strcmp(s, "0") != 0;
+}
+
 }  // namespace
 
-Device::Device() : seed(initial_seed()) {}
+Device::Device() : seed(initial_seed()), protect_host(protection_wanted()) {}
 
 Device& device() {
   static Device* d = new Device();

@@ -51,14 +51,20 @@ cudaError_t check_args(const char* op, const ArgWord* words, size_t n) {
   return cudaSuccess;
 }
 
+// Grids this small run on the calling thread: starting and joining a parallel region costs more
+// than it saves, and on a loaded CI machine (threads waiting for a core) far more.
+constexpr std::uint64_t kMinParallelThreads = 4096;
+
 void run_grid(const char* name, dim3 grid, dim3 block, std::uint64_t seed, void (*body)(const void*),
               const void* ctx) {
   const std::uint64_t nblocks = std::uint64_t(grid.x) * grid.y * grid.z;
   const unsigned nthreads = block.x * block.y * block.z;
   const Shuffle block_order(nblocks, splitmix64(seed));
-#pragma omp parallel
+  const bool parallel = nblocks > 1 && nblocks * nthreads >= kMinParallelThreads;
+#pragma omp parallel if (parallel)
   {
     t_kernel = name;
+    t_device_work = true;
     gridDim = grid;
     blockDim = block;
 #pragma omp for schedule(dynamic)
@@ -73,8 +79,17 @@ void run_grid(const char* name, dim3 grid, dim3 block, std::uint64_t seed, void 
         body(ctx);
       }
     }
+    t_device_work = false;
     t_kernel = nullptr;
   }
+}
+
+// The device allocations the arguments point into: opened before the grid runs, so the kernel
+// threads do not each fault their way in (others it reaches are opened on demand).
+void open_referenced(const ArgWord* words, size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    if (words[i].value >= 65536)
+      if (Allocation* a = find_allocation(uintptr_t(words[i].value))) open_allocation(*a);
 }
 
 }  // namespace
@@ -90,13 +105,11 @@ cudaError_t launch_erased(const char* name, dim3 grid, dim3 block, size_t shared
   std::lock_guard lock(d.mutex);
   if (const cudaError_t e = check_stream(op, stream); e != cudaSuccess) return e;
   if (const cudaError_t e = check_args(op, words, nwords); e != cudaSuccess) return e;
-  {
-    DeviceAccess access;
-    run_grid(name, grid, block, d.seed.load(), thread_body, ctx);
-    char after[300];
-    std::snprintf(after, sizeof after, "after kernel %s", name);
-    check_canaries(after);
-  }
+  open_referenced(words, nwords);
+  run_grid(name, grid, block, d.seed.load(), thread_body, ctx);
+  char after[300];
+  std::snprintf(after, sizeof after, "after kernel %s", name);
+  check_and_close(after);
   ++d.stats.launches;
   return cudaSuccess;
 }

@@ -80,7 +80,7 @@ void evict_quarantine(Device& d) {
 
 uintptr_t Allocation::guard() const { return map + map_bytes - page_size(); }
 
-const Allocation* find_allocation(uintptr_t p) {
+Allocation* find_allocation(uintptr_t p) {
   auto& m = device().allocs;
   auto it = m.upper_bound(p);
   if (it == m.begin()) return nullptr;
@@ -88,9 +88,19 @@ const Allocation* find_allocation(uintptr_t p) {
   return p < it->second.map + it->second.map_bytes ? &it->second : nullptr;
 }
 
-void set_accessible(const Allocation& a, bool accessible) {
-  if (a.kind == MemKind::device && !a.freed) protect(a.map, a.guard() - a.map, accessible ? PROT_READ | PROT_WRITE : PROT_NONE);
+// `open` also marks the allocation for the canary check after the operation, so it is kept when
+// protection is off (GRIDSPH_EMU_PROTECT=0) and the pages stay accessible anyway.
+void open_allocation(Allocation& a) {
+  if (a.kind == MemKind::device && !a.freed && !a.open.exchange(true) && device().protect_host)
+    protect(a.map, a.guard() - a.map, PROT_READ | PROT_WRITE);
 }
+
+namespace {
+void close_allocation(Allocation& a) {
+  if (a.kind == MemKind::device && a.open.exchange(false) && device().protect_host)
+    protect(a.map, a.guard() - a.map, PROT_NONE);
+}
+}  // namespace
 
 cudaError_t allocate(const char* op, void** out, size_t bytes, MemKind kind) {
   Device& d = device();
@@ -107,7 +117,7 @@ cudaError_t allocate(const char* op, void** out, size_t bytes, MemKind kind) {
   if (m == MAP_FAILED)
     return fail(cudaErrorMemoryAllocation, op, "mapping %zu bytes failed: %s", data + page, std::strerror(errno));
 
-  Allocation a;
+  Allocation& a = d.allocs.try_emplace(reinterpret_cast<uintptr_t>(m)).first->second;
   a.map = reinterpret_cast<uintptr_t>(m);
   a.map_bytes = data + page;
   a.base = a.map + data - round_up(bytes, 256);
@@ -117,10 +127,12 @@ cudaError_t allocate(const char* op, void** out, size_t bytes, MemKind kind) {
   std::memset(m, kCanary, a.base - a.map);
   std::memset(reinterpret_cast<void*>(a.base), kFill, bytes);
   std::memset(reinterpret_cast<void*>(a.base + bytes), kCanary, a.guard() - (a.base + bytes));
-  if (d.open_all == 0) set_accessible(a, false);
-
+  if (kind == MemKind::device && d.protect_host) protect(a.map, data, PROT_NONE);
+  // A distinct flag on the guard page: the kernel never merges it with the data pages when both
+  // are inaccessible, so opening and closing the data does not split and merge mappings.
+  madvise(reinterpret_cast<void*>(a.guard()), page, MADV_DONTDUMP);
+  d.live.push_back(&a);
   install_fault_handler();
-  d.allocs.emplace(a.map, a);
   if (kind == MemKind::device) {
     ++d.stats.allocations_live;
     d.stats.device_bytes_live += bytes;
@@ -136,7 +148,7 @@ cudaError_t release(const char* op, void* ptr, MemKind kind) {
   if (ptr == nullptr) return cudaSuccess;
   Device& d = device();
   const uintptr_t p = reinterpret_cast<uintptr_t>(ptr);
-  const Allocation* found = find_allocation(p);
+  Allocation* found = find_allocation(p);
   const char* alloc_call = kind == MemKind::device ? "cudaMalloc" : "cudaMallocHost";
   if (found == nullptr) return fail(cudaErrorInvalidValue, op, "%p is not memory from %s", ptr, alloc_call);
   if (found->freed)
@@ -149,12 +161,19 @@ cudaError_t release(const char* op, void* ptr, MemKind kind) {
     return fail(cudaErrorInvalidValue, op, "%p is not the start of an allocation (the %s allocation of %zu bytes at %p)",
                 ptr, kind_name(found->kind), found->bytes, reinterpret_cast<void*>(found->base));
 
-  Allocation& a = d.allocs.at(found->map);
-  if (d.open_all == 0) set_accessible(a, true);
+  Allocation& a = *found;
+  open_allocation(a);
   if (const uintptr_t at = changed_canary(a)) report_canary(op, a, at);
   protect(a.map, a.map_bytes, PROT_NONE);
   madvise(reinterpret_cast<void*>(a.map), a.map_bytes, MADV_DONTNEED);
+  a.open = false;
   a.freed = true;
+  for (auto& l : d.live)
+    if (l == &a) {
+      l = d.live.back();
+      d.live.pop_back();
+      break;
+    }
   if (kind == MemKind::device) {
     --d.stats.allocations_live;
     d.stats.device_bytes_live -= a.bytes;
@@ -167,38 +186,43 @@ cudaError_t release(const char* op, void* ptr, MemKind kind) {
   return cudaSuccess;
 }
 
-void check_canaries(const char* who) {
-  Device& d = device();
-  for (const auto& [map, a] : d.allocs) {
-    if (a.freed || (a.kind == MemKind::device && d.open_all == 0)) continue;
-    if (const uintptr_t at = changed_canary(a)) report_canary(who, a, at);
+void check_and_close(const char* who) {
+  for (Allocation* a : device().live) {
+    if (a->kind == MemKind::pinned || a->open)
+      if (const uintptr_t at = changed_canary(*a)) report_canary(who, *a, at);
+    close_allocation(*a);
   }
 }
 
 Window::Window(const Allocation* a, const Allocation* b) {
-  if (device().open_all > 0) return;
-  if (a && a->kind == MemKind::device) open_[0] = a;
-  if (b && b != a && b->kind == MemKind::device) open_[1] = b;
-  for (const Allocation* o : open_)
-    if (o) set_accessible(*o, true);
+  for (const Allocation* c : {a, b}) {
+    if (c == nullptr || c->kind != MemKind::device || c->open) continue;
+    Allocation* o = const_cast<Allocation*>(c);
+    open_allocation(*o);
+    opened_[opened_[0] ? 1 : 0] = o;
+  }
 }
 
 Window::~Window() {
-  for (const Allocation* o : open_)
-    if (o) set_accessible(*o, false);
+  for (Allocation* o : opened_)
+    if (o) close_allocation(*o);
 }
 
-DeviceAccess::DeviceAccess() {
+DeviceAccess::DeviceAccess(const char* op, const Range* ranges, size_t n) : op_(op) {
   Device& d = device();
   d.mutex.lock();
-  if (d.open_all++ == 0)
-    for (const auto& [map, a] : d.allocs) set_accessible(a, true);
+  if (d.access_depth++ == 0) t_device_work = true;
+  for (size_t i = 0; i < n; ++i)
+    if (ranges[i].bytes > 0)
+      if (Allocation* a = find_allocation(reinterpret_cast<uintptr_t>(ranges[i].ptr))) open_allocation(*a);
 }
 
 DeviceAccess::~DeviceAccess() {
   Device& d = device();
-  if (--d.open_all == 0)
-    for (const auto& [map, a] : d.allocs) set_accessible(a, false);
+  if (--d.access_depth == 0) {
+    t_device_work = false;
+    check_and_close(op_);
+  }
   d.mutex.unlock();
 }
 

@@ -1,6 +1,7 @@
 // The SIGSEGV handler: a fault on memory of the emulated device (host code on a device page, or
-// anyone on a guard page or a freed allocation) is explained and aborts; every other fault goes to
-// the handler that was installed before (the sanitizers' or the default), so they still work.
+// anyone on a guard page or a freed allocation) is explained and aborts; device work reaching a
+// closed device allocation opens it and goes on; every other fault goes to the handler that was
+// installed before (the sanitizers' or the default), so they still work.
 #include <signal.h>
 #include <time.h>
 #include <unistd.h>
@@ -93,17 +94,30 @@ void on_fault(int sig, siginfo_t* info, void* context) {
   if (info != nullptr && info->si_code > 0) {  // a real fault, not a signal sent by kill()
     const uintptr_t addr = reinterpret_cast<uintptr_t>(info->si_addr);
     Device& d = device();
-    // The lock is held by the faulting thread itself (recursive: fine) or by another thread for
-    // a short operation, or by the launching thread while this one runs a kernel: wait a little,
-    // then read without it (the registry does not change while a kernel runs).
-    bool locked = d.mutex.try_lock();
-    for (int i = 0; i < 100 && !locked; ++i) {
-      const timespec pause = {0, 100 * 1000};
-      nanosleep(&pause, nullptr);
-      locked = d.mutex.try_lock();
+    if (t_device_work) {
+      // Device work (a kernel, a CUB call) holds the device, so the registry is stable: no lock.
+      // Touching the data pages of a live device allocation nobody opened is fine: open it and
+      // let the access run again.
+      if (Allocation* a = find_allocation(addr)) {
+        if (!a->freed && a->kind == MemKind::device && addr < a->guard()) {
+          open_allocation(*a);
+          return;
+        }
+        explain(addr, *a);
+      }
+    } else {
+      // The lock is held by this thread (recursive: fine), by another one for a short operation,
+      // or by the thread running a kernel: wait a little, then read without it (the registry
+      // does not change while a kernel runs).
+      bool locked = d.mutex.try_lock();
+      for (int i = 0; i < 100 && !locked; ++i) {
+        const timespec pause = {0, 100 * 1000};
+        nanosleep(&pause, nullptr);
+        locked = d.mutex.try_lock();
+      }
+      if (const Allocation* a = find_allocation(addr)) explain(addr, *a);
+      if (locked) d.mutex.unlock();
     }
-    if (const Allocation* a = find_allocation(addr)) explain(addr, *a);
-    if (locked) d.mutex.unlock();
   }
   chain(sig, info, context);
 }

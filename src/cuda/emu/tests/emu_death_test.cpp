@@ -22,6 +22,8 @@ __global__ void write_past_end_kernel(int* out, int n) {
   if (i <= n) out[i] = i;  // the bug: <= instead of <
 }
 
+__global__ void read_through_table_kernel(int* const* table, int* out) { out[0] = table[0][0]; }
+
 __global__ void sync_kernel(int* out) {
   out[threadIdx.x] = 1;
   __syncthreads();
@@ -63,6 +65,19 @@ TEST_F(CudaEmuDeathTest, HostReadOfFreedDeviceMemoryAborts) {
         host_read(d);
       },
       "host code touched freed device memory at 0x[0-9a-f]+ \\(allocation of 64 bytes at 0x[0-9a-f]+, freed\\)");
+}
+
+TEST_F(CudaEmuDeathTest, MemoryAKernelReachedIsClosedToTheHostAgain) {
+  EXPECT_DEATH(
+      {
+        int* data = device_alloc<int>(1);
+        int** table = device_alloc<int*>(1);
+        cudaMemcpy(table, &data, sizeof data, cudaMemcpyHostToDevice);
+        int* out = device_alloc<int>(1);
+        launch("read_through_table_kernel", read_through_table_kernel, 1, 1, nullptr, table, out);
+        host_read(data);  // opened for the kernel on demand, closed after it
+      },
+      "host code touched device memory at 0x[0-9a-f]+ \\(allocation of 4 bytes at 0x[0-9a-f]+\\)");
 }
 
 TEST_F(CudaEmuDeathTest, KernelReadingPastTheEndFaultsOnTheGuardPage) {
@@ -119,6 +134,17 @@ TEST_F(CudaEmuDeathTest, SeedComesFromTheEnvironment) {
       {
         setenv("GRIDSPH_EMU_SEED", "0x2a", 1);
         std::exit(gridsph_emu::seed() == 42 ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
+}
+
+TEST_F(CudaEmuDeathTest, ProtectionCanBeTurnedOff) {
+  // GRIDSPH_EMU_PROTECT=0: host code may read device memory (fresh: -1); exits normally.
+  EXPECT_EXIT(
+      {
+        setenv("GRIDSPH_EMU_PROTECT", "0", 1);
+        int* d = device_alloc<int>(4);
+        std::exit(host_read(d) == -1 ? 0 : 1);
       },
       ::testing::ExitedWithCode(0), "");
 }

@@ -76,6 +76,12 @@ __global__ void __launch_bounds__(128) atomics_kernel(int* count, int* imax, int
   } while (old != seen);
 }
 
+// Reaches device memory through pointers stored in device memory, not in its arguments.
+__global__ void gather_through_table_kernel(int* const* table, int* out, int n) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) out[i] = table[i][i];
+}
+
 std::vector<int> tickets(int blocks, int threads) {
   const int n = blocks * threads;
   int* ticket_of = device_alloc<int>(size_t(n));
@@ -296,4 +302,18 @@ TEST(CudaEmuLaunch, UnknownStreamIsRefused) {
   EXPECT_EQ(gridsph_emu::launch("write_one_kernel", write_one_kernel, 1, 1, 0, s, flag), cudaErrorInvalidResourceHandle);
   cudaGetLastError();
   cudaFree(flag);
+}
+
+TEST(CudaEmuLaunch, DeviceMemoryReachedThroughDevicePointersIsAccessible) {
+  const int n = 3;
+  int* arrays[n];
+  for (int k = 0; k < n; ++k) arrays[k] = to_device(std::vector<int>{10 * k, 10 * k + 1, 10 * k + 2});
+  int** table = device_alloc<int*>(n);
+  ASSERT_EQ(cudaMemcpy(table, arrays, sizeof arrays, cudaMemcpyHostToDevice), cudaSuccess);
+  int* out = device_alloc<int>(n);
+  launch("gather_through_table_kernel", gather_through_table_kernel, 1, 32, nullptr, table, out, n);
+  EXPECT_EQ(to_host(out, n), (std::vector<int>{0, 11, 22}));
+  for (int* a : arrays) cudaFree(a);
+  cudaFree(table);
+  cudaFree(out);
 }

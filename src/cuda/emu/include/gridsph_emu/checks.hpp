@@ -31,13 +31,18 @@ cudaError_t check_temp(const char* op, const void* temp, size_t given, size_t ne
 cudaError_t check_stream(const char* op, cudaStream_t s);
 
 // While alive: this thread holds the emulated device (one operation at a time, as the device's
-// single in-order queue) and all device memory is accessible to host code.
+// single in-order queue) and may touch device memory: the allocations of `ranges` are opened at
+// once, any other one when first touched. Afterwards canaries are checked (messages name `op`)
+// and device memory is closed to host code again.
 class DeviceAccess {
  public:
-  DeviceAccess();
+  DeviceAccess(const char* op, const Range* ranges, size_t n);
   ~DeviceAccess();
   DeviceAccess(const DeviceAccess&) = delete;
   DeviceAccess& operator=(const DeviceAccess&) = delete;
+
+ private:
+  const char* op_;
 };
 
 }  // namespace gridsph_emu::detail

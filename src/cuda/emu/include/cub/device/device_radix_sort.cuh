@@ -61,7 +61,7 @@ struct DeviceRadixSort {
                                {"d_temp_storage", temp, temp_bytes, true}};
     if (const cudaError_t e = d::check_ranges(op, ranges, 5); e != cudaSuccess) return e;
 
-    d::DeviceAccess access;
+    d::DeviceAccess access(op, ranges, 5);
     auto* base = static_cast<unsigned char*>(temp);
     base += (256 - reinterpret_cast<uintptr_t>(base) % 256) % 256;
     K* ktmp = reinterpret_cast<K*>(base);

@@ -70,7 +70,7 @@ struct DeviceReduce {
                                {"d_temp_storage", temp, temp_bytes, true}};
     if (const cudaError_t e = d::check_ranges(op, ranges, 3); e != cudaSuccess) return e;
 
-    d::DeviceAccess access;
+    d::DeviceAccess access(op, ranges, 3);
     T acc = init;
     for (size_t i = 0; i < n; ++i) acc = f(acc, in[i]);
     *out = acc;

@@ -49,7 +49,7 @@ struct DeviceScan {
                                {"d_temp_storage", temp, temp_bytes, true}};
     if (const cudaError_t e = d::check_ranges(op, ranges, 3); e != cudaSuccess) return e;
 
-    d::DeviceAccess access;
+    d::DeviceAccess access(op, ranges, 3);
     using T = std::iter_value_t<In>;
     T acc{};
     for (size_t i = 0; i < n; ++i) {

@@ -42,7 +42,7 @@ struct DeviceSelect {
                                {"d_temp_storage", d_temp_storage, temp_storage_bytes, true}};
     if (const cudaError_t e = d::check_ranges(op, ranges, 4); e != cudaSuccess) return e;
 
-    d::DeviceAccess access;
+    d::DeviceAccess access(op, ranges, 4);
     size_t count = 0;
     for (size_t i = 0; i < n; ++i)
       if (d_flags[i]) ++count;
