@@ -79,8 +79,8 @@ Device& device();
 Allocation* find_allocation(uintptr_t p);
 cudaError_t allocate(const char* op, void** out, size_t bytes, MemKind kind);
 cudaError_t release(const char* op, void* p, MemKind kind);
-// Makes a live device allocation's data pages accessible until close_open() (pinned ones always
-// are). Async-signal-safe: the fault handler calls it for device work that reaches an allocation
+// Makes a live device allocation's data pages accessible until check_and_close() (pinned ones
+// always are). Async-signal-safe: the fault handler calls it for device work that reaches an allocation
 // nobody opened for it.
 void open_allocation(Allocation& a);
 // After an operation: aborts with a message if a canary of an open device allocation or of a
@@ -99,17 +99,17 @@ cudaError_t check_inside(const char* op, const char* what, const void* ptr, size
 // `write`), going by /proc/self/maps. Ranges the sanitizers' shadow memory covers do not count.
 bool host_range_mapped(uintptr_t p, size_t bytes, bool write);
 
-// ---- messages and the last error (report.cpp) -------------------------------------------------
+// ---- messages and the last error (errors.cpp) -------------------------------------------------
 void set_last_error(cudaError_t e);
 // Aborts if called from a kernel (the emulated device has no dynamic parallelism or device-side
 // runtime); `op` names the runtime call.
 void refuse_in_kernel(const char* op);
 
 // Makes the data pages of up to two allocations accessible for one copy or fill, and closes
-// what it opened. The mutex must be held.
+// what it opened (memory.cpp). The mutex must be held.
 class Window {
  public:
-  Window(const Allocation* a, const Allocation* b);
+  Window(Allocation* a, Allocation* b);
   ~Window();
   Window(const Window&) = delete;
   Window& operator=(const Window&) = delete;

@@ -41,9 +41,9 @@ enum class Side { device, host, any };
 // asks for, and mapped host memory of this process otherwise. Real CUDA answers a pointer that
 // does not fit the direction with cudaErrorInvalidValue, so this does too.
 cudaError_t check_operand(const char* op, const char* role, const void* ptr, size_t count, Side side, bool write,
-                          const char* needs, const Allocation*& out) {
+                          const char* needs, Allocation*& out) {
   const auto p = reinterpret_cast<uintptr_t>(ptr);
-  const Allocation* a = find_allocation(p);
+  Allocation* a = find_allocation(p);
   out = a;
   if (a != nullptr) {
     if (const cudaError_t e = check_inside(op, role, ptr, count); e != cudaSuccess) return e;
@@ -78,7 +78,7 @@ cudaError_t copy(const char* op, void* dst, const void* src, size_t count, cudaM
   char dst_needs[96], src_needs[96];
   std::snprintf(dst_needs, sizeof dst_needs, "%s copies to %s memory", kind_name(kind), dst_dev ? "device" : "host");
   std::snprintf(src_needs, sizeof src_needs, "%s copies from %s memory", kind_name(kind), src_dev ? "device" : "host");
-  const Allocation *da = nullptr, *sa = nullptr;
+  Allocation *da = nullptr, *sa = nullptr;
   if (const cudaError_t e = check_operand(op, "dst", dst, count, side(dst_dev), true, dst_needs, da); e != cudaSuccess)
     return e;
   if (const cudaError_t e = check_operand(op, "src", src, count, side(src_dev), false, src_needs, sa); e != cudaSuccess)
@@ -98,7 +98,7 @@ cudaError_t fill(const char* op, void* dst, int value, size_t count, cudaStream_
   std::lock_guard lock(d.mutex);
   if (const cudaError_t e = check_stream(op, stream); e != cudaSuccess) return e;
   if (count == 0) return cudaSuccess;
-  const Allocation* a = nullptr;
+  Allocation* a = nullptr;
   if (const cudaError_t e = check_operand(op, "devPtr", dst, count, Side::device, true, "it fills device memory", a);
       e != cudaSuccess)
     return e;

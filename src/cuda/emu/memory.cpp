@@ -194,12 +194,11 @@ void check_and_close(const char* who) {
   }
 }
 
-Window::Window(const Allocation* a, const Allocation* b) {
-  for (const Allocation* c : {a, b}) {
+Window::Window(Allocation* a, Allocation* b) {
+  for (Allocation* c : {a, b}) {
     if (c == nullptr || c->kind != MemKind::device || c->open) continue;
-    Allocation* o = const_cast<Allocation*>(c);
-    open_allocation(*o);
-    opened_[opened_[0] ? 1 : 0] = o;
+    open_allocation(*c);
+    opened_[opened_[0] ? 1 : 0] = c;
   }
 }
 

@@ -59,6 +59,14 @@ __global__ void span_kernel(Span s) {
   if (i < s.n) s.data[i] = 7;
 }
 
+struct Grid2 {  // packed integers and floats: 8-byte words that are no pointers
+  int n[2];
+  float lo[2];
+  double h;
+};
+
+__global__ void grid_kernel(Grid2 g, int* out) { out[0] = g.n[0] + g.n[1] + int(g.lo[0] + g.lo[1] + g.h); }
+
 __global__ void __launch_bounds__(128) atomics_kernel(int* count, int* imax, int* imin, unsigned long long* ull,
                                                       float* fsum, double* dsum, unsigned* cas_count, int n) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
@@ -259,6 +267,14 @@ TEST(CudaEmuLaunch, HostPointersAreReportedAndRefused) {
   cudaFree(dev);
   EXPECT_THROW(launch("span_kernel", span_kernel, 4, 256, nullptr, Span{1000, dev}), std::runtime_error);
   cudaFreeHost(pinned);
+}
+
+TEST(CudaEmuLaunch, NumbersAreNotMistakenForHostPointers) {
+  int* out = device_alloc<int>(1);
+  for (const Grid2& g : {Grid2{{5, 1000}, {0.5f, 0.0f}, 2.0}, Grid2{{123456, 22000}, {-9.81f, 1e-3f}, 1e-5},
+                         Grid2{{100000, 32700}, {0.0f, 0.0f}, 0.0}})
+    EXPECT_NO_THROW(launch("grid_kernel", grid_kernel, 1, 1, nullptr, g, out));
+  cudaFree(out);
 }
 
 TEST(CudaEmuLaunch, AtomicsUnderOpenMpGiveExactCounts) {
