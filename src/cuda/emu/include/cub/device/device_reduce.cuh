@@ -1,8 +1,10 @@
 #pragma once
 // Stand-in for CUB's DeviceReduce on the emulated CUDA device: CUB's signatures, two-phase
 // temporary storage and empty-input results (the operation's identity: numeric_limits max() for
-// Min, lowest() for Max, 0 for Sum, `init` for Reduce). Raw device pointers only. Reduces left
-// to right, so floating-point sums are deterministic but may round unlike the GPU's tree.
+// Min, lowest() for Max, 0 for Sum, `init` for Reduce) and operators (cuda::minimum's
+// a < b ? a : b, cuda::maximum's a < b ? b : a). Raw device pointers only. Reduces left to right,
+// so floating-point sums are deterministic but may round unlike the GPU's tree, and which NaN
+// wins may differ.
 #if defined(__CUDACC__)
 #error "src/cuda/emu/include/cub is the emulated CUB, only for host C++ builds: it must not be on an nvcc include path"
 #endif
@@ -23,7 +25,7 @@ struct DeviceReduce {
                          OutputIteratorT d_out, NumItemsT num_items, cudaStream_t stream = 0) {
     using T = std::iter_value_t<InputIteratorT>;
     return reduce("cub::DeviceReduce::Min", d_temp_storage, temp_storage_bytes, d_in, d_out, num_items,
-                  [](const T& a, const T& b) { return b < a ? b : a; }, std::numeric_limits<T>::max(), stream);
+                  [](const T& a, const T& b) { return a < b ? a : b; }, std::numeric_limits<T>::max(), stream);
   }
 
   template <class InputIteratorT, class OutputIteratorT, class NumItemsT>
@@ -39,7 +41,7 @@ struct DeviceReduce {
                          OutputIteratorT d_out, NumItemsT num_items, cudaStream_t stream = 0) {
     using T = std::iter_value_t<InputIteratorT>;
     return reduce("cub::DeviceReduce::Sum", d_temp_storage, temp_storage_bytes, d_in, d_out, num_items,
-                  [](const T& a, const T& b) { return T(a + b); }, T{}, stream);
+                  [](const auto& a, const auto& b) { return a + b; }, T{}, stream);
   }
 
   template <class InputIteratorT, class OutputIteratorT, class NumItemsT, class ReductionOpT, class T>
@@ -71,7 +73,8 @@ struct DeviceReduce {
     if (const cudaError_t e = d::check_ranges(op, ranges, 3); e != cudaSuccess) return e;
 
     d::DeviceAccess access(op, ranges, 3);
-    T acc = init;
+    // The accumulator is what the operator gives, as CUB's (a sum of chars adds up in int).
+    std::decay_t<decltype(f(init, *in))> acc = init;
     for (size_t i = 0; i < n; ++i) acc = f(acc, in[i]);
     *out = acc;
     return cudaSuccess;

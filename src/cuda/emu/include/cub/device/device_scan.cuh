@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <iterator>
+#include <type_traits>
 
 #include "gridsph_emu/cub_common.hpp"
 
@@ -51,15 +52,16 @@ struct DeviceScan {
 
     d::DeviceAccess access(op, ranges, 3);
     using T = std::iter_value_t<In>;
-    T acc{};
+    using Acc = std::decay_t<decltype(T{} + T{})>;  // as CUB's accumulator: chars add up in int
+    Acc acc{};
     for (size_t i = 0; i < n; ++i) {
       const T x = in[i];  // read before the write: in place works
       if constexpr (inclusive) {
-        acc = T(acc + x);
-        out[i] = acc;
+        acc = acc + x;
+        out[i] = static_cast<std::iter_value_t<Out>>(acc);
       } else {
-        out[i] = acc;
-        acc = T(acc + x);
+        out[i] = static_cast<std::iter_value_t<Out>>(acc);
+        acc = acc + x;
       }
     }
     return cudaSuccess;
