@@ -105,6 +105,11 @@ void on_fault(int sig, siginfo_t* info, void* context) {
         }
         explain(addr, *a);
       }
+      if (t_kernel) {  // a fault of the kernel's own making: say which kernel, then let it crash
+        Message m;
+        m.str("gridsph emulated CUDA: kernel ").str(t_kernel).str(" faulted at ").hex(addr);
+        m.str(", which is no memory of the emulated device\n").write_out();
+      }
     } else {
       // The lock is held by this thread (recursive: fine), by another one for a short operation,
       // or by the thread running a kernel: wait a little, then read without it (the registry

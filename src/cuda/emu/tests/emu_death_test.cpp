@@ -24,6 +24,8 @@ __global__ void write_past_end_kernel(int* out, int n) {
 
 __global__ void read_through_table_kernel(int* const* table, int* out) { out[0] = table[0][0]; }
 
+__global__ void wild_kernel(const int* p, int* out) { out[0] = p[0]; }
+
 __global__ void sync_kernel(int* out) {
   out[threadIdx.x] = 1;
   __syncthreads();
@@ -103,6 +105,16 @@ TEST_F(CudaEmuDeathTest, KernelWritingPastTheEndIsCaughtByTheCanary) {
       },
       "after kernel write_past_end_kernel: the byte at 0x[0-9a-f]+, 0 bytes past the end of the device allocation "
       "of 400 bytes");
+}
+
+TEST_F(CudaEmuDeathTest, KernelFaultingElsewhereIsNamed) {
+  // An address that is mapped nowhere passes the host-pointer scan, and faults in the kernel.
+  int* out = device_alloc<int>(1);  // first: it must not take the address given up below
+  void* gone = mmap(nullptr, 4096, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(gone, MAP_FAILED);
+  munmap(gone, 4096);
+  EXPECT_DEATH(launch("wild_kernel", wild_kernel, 1, 1, nullptr, static_cast<const int*>(gone), out),
+      "kernel wild_kernel faulted at 0x[0-9a-f]+, which is no memory of the emulated device");
 }
 
 TEST_F(CudaEmuDeathTest, SyncthreadsIsRefused) {
