@@ -9,7 +9,8 @@ add_library(gridsph_cuda_emu_runtime STATIC
   checks.cpp
   host_maps.cpp
   launch.cpp
-  signal.cpp)
+  signal.cpp
+  streams_events.cpp)
 target_include_directories(gridsph_cuda_emu_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(gridsph_cuda_emu_runtime PUBLIC cxx_std_20)
 target_link_libraries(gridsph_cuda_emu_runtime PRIVATE OpenMP::OpenMP_CXX)
