@@ -11,10 +11,12 @@ else()
 endif()
 option(GRIDSPH_CUDA "Build the CUDA backend (needs nvcc; runs only where a GPU is present)" ${_cuda_default})
 option(GRIDSPH_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
-option(GRIDSPH_CUDA_EMULATION
-  "Also compile the CUDA backend's sources as C++ against an emulated device and run the CUDA tests on it" OFF)
 option(GRIDSPH_TESTS "Build the tests" ON)
 option(GRIDSPH_BENCH "Build the micro-benchmarks (Google Benchmark)" ON)
+# A test configuration, not a backend of the program: the CUDA backend's sources compiled a second
+# time as C++ against an emulated device (src/cuda/emu), so that the CUDA tests run without a GPU.
+option(GRIDSPH_CUDA_EMULATION
+  "Compile the CUDA backend's sources as C++ against an emulated device and run the CUDA tests on it" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
@@ -31,6 +33,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
 include(cmake/warnings.cmake)
+if(GRIDSPH_TESTS)
+  enable_testing()  # before the libraries: src/cuda/emu registers tests of its own
+endif()
 
 # ---- libraries ------------------------------------------------------------------------------
 # core: header-only physics shared by every backend.
@@ -71,7 +76,6 @@ gridsph_warnings(gridsph)
 
 # ---- tests and benchmarks -------------------------------------------------------------------
 if(GRIDSPH_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(GRIDSPH_BENCH)

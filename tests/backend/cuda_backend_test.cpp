@@ -24,11 +24,13 @@ constexpr double kDt = 1e-4;  // below courant h / c0 (1.2e-4 in 2D, 1.7e-4 in 3
 constexpr int kSteps = 200;
 
 // 2D: the small dam break of short_runs.hpp (a / 12: 288 fluid particles).
-// 3D: cases/dam_break_3d.toml at dx = a / 8 (1024 fluid particles).
+// 3D: cases/dam_break_3d.toml at dx = a / 8 (1024 fluid particles), its domain widened for the
+// three wall layers of 7 mm.
 SolverSetup small_case(int dim) {
   SolverSetup s = dim == 2 ? build_setup(read_case_string(small_dam_break_toml(12), "<test>"))
                            : build_setup(read_case_file(std::string(GRIDSPH_SOURCE_DIR) + "/cases/dam_break_3d.toml",
-                                                        {"resolution.dx=0.00714375"}));
+                                                        {"resolution.dx=0.00714375", "domain.min=[-0.03, -0.03, -0.03]",
+                                                         "domain.max=[0.2586, 0.08715, 0.5715]"}));
   s.threads = 1;
   return s;
 }

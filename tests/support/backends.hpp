@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ std::vector<Combo> cuda_combos(const std::vector<std::string>& modes, const std:
 // "Cuda_gridf_2D": the backend capitalised (so `ctest -R Cuda` selects the CUDA runs).
 std::string combo_name(const ::testing::TestParamInfo<Combo>& info);
 std::string describe(const Combo& c);  // "cuda gridf 2D", for messages
+inline void PrintTo(const Combo& c, std::ostream* os) { *os << describe(c); }
 
 // Every precision mode of the policy list.
 std::vector<std::string> all_modes();
