@@ -13,6 +13,19 @@ option(GRIDSPH_CUDA "Build the CUDA backend (needs nvcc; runs only where a GPU i
 option(GRIDSPH_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 option(GRIDSPH_TESTS "Build the tests" ON)
 option(GRIDSPH_BENCH "Build the micro-benchmarks (Google Benchmark)" ON)
+# The live view (gridsph run --view, gridsph view): GLFW, libepoxy, Dear ImGui and stb from
+# Debian (scripts/install_deps.sh); on by default when all of them are found.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GLFW3 QUIET IMPORTED_TARGET glfw3)
+pkg_check_modules(EPOXY QUIET IMPORTED_TARGET epoxy)
+pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
+pkg_check_modules(STB QUIET IMPORTED_TARGET stb)
+if(GLFW3_FOUND AND EPOXY_FOUND AND IMGUI_FOUND AND STB_FOUND)
+  set(_view_default ON)
+else()
+  set(_view_default OFF)
+endif()
+option(GRIDSPH_VIEW "Build the OpenGL live view (needs glfw3, epoxy, imgui, stb)" ${_view_default})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
@@ -25,7 +38,6 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
 include(cmake/warnings.cmake)
@@ -57,10 +69,19 @@ if(GRIDSPH_CUDA)
   target_link_libraries(gridsph_lib PUBLIC gridsph_cuda)
 endif()
 
+if(GRIDSPH_VIEW)
+  add_subdirectory(src/view)
+endif()
+message(STATUS "gridsph: live view (GRIDSPH_VIEW) ${GRIDSPH_VIEW}")
+
 # ---- program --------------------------------------------------------------------------------
 file(GLOB GRIDSPH_APP_SOURCES CONFIGURE_DEPENDS apps/gridsph/*.cpp)
 add_executable(gridsph ${GRIDSPH_APP_SOURCES})
 target_link_libraries(gridsph PRIVATE gridsph_lib CLI11::CLI11)
+if(GRIDSPH_VIEW)
+  target_link_libraries(gridsph PRIVATE gridsph_view)
+  target_compile_definitions(gridsph PRIVATE GRIDSPH_HAVE_VIEW=1)
+endif()
 gridsph_warnings(gridsph)
 
 # ---- tests and benchmarks -------------------------------------------------------------------

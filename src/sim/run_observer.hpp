@@ -1,0 +1,34 @@
+#pragma once
+// What the run loop offers a watcher such as the live view (gridsph run --view), without
+// depending on it: every call is made on the loop's thread, between two steps, and none of them
+// may change the simulation (the snapshot it is handed is a copy of the state the loop already
+// has). An observer that wants to stop the run makes the loop take its interrupt path
+// (checkpoint, last frame, exit 130), exactly as SIGINT does.
+#include <cstddef>  // snapshot.hpp uses size_t
+
+#include "sim/snapshot.hpp"
+
+namespace gridsph {
+
+struct LiveStats {
+  double t = 0;                  // simulated time of the snapshot [s]
+  long long step = 0;            // its step number
+  double steps_per_s = 0;        // the loop's average since it started (this run)
+  long long particles_lost = 0;  // particles that left the domain (the run stops at the first)
+};
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  // Asked once a step, after the density/force pass: does the observer want this step's state?
+  // Cheap (no locks); the observer chooses how often, so that watching costs the loop little.
+  virtual bool wants_frame(long long step) = 0;
+  // The state at that step (fluid first, as Snapshot says). Copied; never waits for a consumer.
+  virtual void submit(const Snapshot& s, const LiveStats& st) = 0;
+  // Called before each step: returns at once unless the observer holds the run (a pause).
+  virtual void wait_while_paused() = 0;
+  // True once the observer asks the run to stop (then treated as an interrupt).
+  virtual bool stop_requested() const = 0;
+};
+
+}  // namespace gridsph
