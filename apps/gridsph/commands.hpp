@@ -13,6 +13,12 @@ void add_run_command(CLI::App& app);
 void add_check_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_view_command(CLI::App& app);
+
+// What --view and `gridsph view` say in a build without the view.
+inline constexpr const char* kNoViewMessage =
+    "this gridsph was built without the live view: GLFW, libepoxy, Dear ImGui or stb were not found when it was "
+    "configured (install them with scripts/install_deps.sh, then configure and build again)";
 
 // Loads a case (the built-in 2D dam break when path is empty) with --set overrides applied.
 CaseConfig load_case(const std::string& path, const std::vector<std::string>& sets);
