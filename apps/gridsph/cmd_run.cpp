@@ -7,6 +7,9 @@
 #include "case/input_error.hpp"
 #include "commands.hpp"
 #include "sim/run_loop.hpp"
+#ifdef GRIDSPH_HAVE_VIEW
+#include "view/live_view.hpp"
+#endif
 
 namespace gridsph::app {
 
@@ -15,7 +18,8 @@ struct RunArgs {
   std::string case_path, precision, backend, out_dir, resume_dir;
   int threads = -1;
   double t_end = 0;
-  bool overwrite = false, quiet = false;
+  bool overwrite = false, quiet = false, view = false;
+  std::string view_screenshot;
   long long max_steps = -1;
   std::vector<std::string> sets;
 };
@@ -35,6 +39,12 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--quiet,-q", args->quiet, "No progress and no summary line");
   cmd->add_option("--resume", args->resume_dir, "Continue the interrupted run in this folder from its checkpoint");
   cmd->add_option("--max-steps", args->max_steps, "Stop after this many steps as if interrupted (checkpoint written)");
+  auto* view = cmd->add_flag("--view", args->view,
+                             "Show the particles in a window while the run goes on (same outputs; q/Esc stops "
+                             "it as Ctrl-C does); needs a display");
+  cmd->add_option("--view-screenshot", args->view_screenshot,
+                  "With --view: when the run stops (end, --max-steps, q), save the window's last picture as this PNG")
+      ->needs(view);
   cmd->callback([args] {
     std::vector<std::string> sets = args->sets;
     if (!args->precision.empty()) sets.push_back("run.precision=\"" + args->precision + "\"");
@@ -60,9 +70,41 @@ void add_run_command(CLI::App& app) {
       cfg = load_case(args->case_path, sets);
       opt.out_dir = args->out_dir.empty() ? "runs/" + cfg.name : args->out_dir;
     }
+#ifdef GRIDSPH_HAVE_VIEW
+    // The window opens before anything is written: without a display the run does not start.
+    std::unique_ptr<view::LiveView> live;
+    if (args->view) {
+      double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+      for (int d = 0; d < cfg.dim; ++d) {
+        lo[d] = cfg.domain.min[d] + cfg.origin[d];
+        hi[d] = cfg.domain.max[d] + cfg.origin[d];
+      }
+      try {
+        live = view::LiveView::open(cfg.dim, lo, hi, fmt::format("gridsph run: {} [{}]", cfg.name, cfg.run.precision),
+                                    (std::filesystem::path(opt.out_dir) / "screenshots").string(), cfg.dx);
+      } catch (const view::ViewUnavailable& e) {
+        throw InputError("gridsph run", 0, "--view", "", std::string("cannot open a window: ") + e.what());
+      }
+      opt.observer = live.get();
+    }
+#else
+    if (args->view) throw InputError("gridsph run", 0, "--view", "", kNoViewMessage);
+#endif
     install_interrupt_handlers();
     const RunResult r = run_case(cfg, opt);
     g_exit_code = r.exit_code;
+#ifdef GRIDSPH_HAVE_VIEW
+    if (live) {
+      if (!args->view_screenshot.empty()) live->request_screenshot(args->view_screenshot);
+      const view::LiveViewReport rep = live->close();
+      if (!rep.error.empty()) fmt::print(stderr, "gridsph: view: the window failed during the run: {}\n", rep.error);
+      fmt::print(stderr,
+                 "gridsph: view: {} pictures drawn ({:.1f} frames/s; the window could draw {:.0f}/s on {}); {} snapshots, "
+                 "the last every {} steps; snapshots took {:.2f} % of the loop's {:.2f} s\n",
+                 rep.frames_drawn, rep.fps, rep.draw_fps, rep.renderer, rep.snapshots, rep.k_final,
+                 100 * rep.solver_slowdown, rep.loop_s);
+    }
+#endif
   });
 }
 

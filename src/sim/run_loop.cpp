@@ -21,6 +21,7 @@
 #include "measure/gauges.hpp"
 #include "sim/output_schedule.hpp"
 #include "sim/progress.hpp"
+#include "sim/run_observer.hpp"
 #include "sim/solver.hpp"
 
 namespace fs = std::filesystem;
@@ -181,6 +182,20 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
                                ? (std::floor(ls.t / cfg.time.checkpoint_interval) + 1) * cfg.time.checkpoint_interval
                                : 0;
   const auto t_loop = Clock::now();
+  // The observer (--view) gets a copy of the state after the density/force pass, as the
+  // outputs do; `snap` is reused when an output took it at this step. Nothing here changes the run.
+  Snapshot view_snap;
+  auto observe = [&](bool force, bool snap_is_current) {
+    if (!opt.observer || !(force || opt.observer->wants_frame(ls.step))) return;
+    if (!snap_is_current) {
+      solver->snapshot(view_snap);
+      view_snap.t = ls.t;
+      view_snap.step = ls.step;
+    }
+    const double el = since(t_loop);
+    opt.observer->submit(snap_is_current ? snap : view_snap,
+                         LiveStats{ls.t, ls.step, el > 0 ? double(ls.step - step0) / el : 0, 0});
+  };
   double dt_first = 0;
   try {
     for (;;) {
@@ -191,7 +206,9 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         next_checkpoint = (std::floor(ls.t / cfg.time.checkpoint_interval) + 1) * cfg.time.checkpoint_interval;
         out_seconds += since(t0);
       }
-      const bool stop_now = g_interrupt.load() > 0 || (opt.max_steps >= 0 && ls.step - step0 >= opt.max_steps);
+      if (opt.observer) opt.observer->wait_while_paused();
+      const bool stop_now = g_interrupt.load() > 0 || (opt.max_steps >= 0 && ls.step - step0 >= opt.max_steps) ||
+                            (opt.observer && opt.observer->stop_requested());
       if (stop_now) {
         // Interrupted: checkpoint the state as it is before begin_step (begin_step is a pure
         // function of it, so a resumed run continues bit for bit), then one more density/force
@@ -199,6 +216,7 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         write_checkpoint((dir / "checkpoint.bin").string(), *solver, ls);
         solver->begin_step(ls.dt_prev);
         write_outputs(true, fmt::format("last_step_{:08d}.vtp", ls.step));
+        observe(true, true);
         res.status = "interrupted";
         res.exit_code = kExitInterrupted;
         res.message = fmt::format("interrupted at step {}, t = {:.9g} s; resume with: gridsph run --resume {}",
@@ -209,7 +227,9 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
       const double dt_stable = solver->begin_step(ls.dt_prev);
       if (dt_first == 0) dt_first = dt_stable;
 
+      bool output_now = false;
       if (ls.next_out < sched.count() && ls.t == sched.time(ls.next_out)) {
+        output_now = true;
         const bool frame = sched.is_frame(ls.next_out);
         write_outputs(frame, fmt::format("frame_{:06d}.vtp", ls.next_out));
         const auto t0 = Clock::now();
@@ -217,6 +237,7 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         out_seconds += since(t0);
         ++ls.next_out;
       }
+      observe(ls.next_out >= sched.count(), output_now);
       if (ls.next_out >= sched.count()) {
         res.status = "completed";
         res.exit_code = kExitCompleted;

@@ -7,6 +7,8 @@
 
 namespace gridsph {
 
+class RunObserver;  // sim/run_observer.hpp, e.g. the live view
+
 struct RunOptions {
   std::string out_dir = "out";
   bool overwrite = false;
@@ -14,6 +16,7 @@ struct RunOptions {
   bool resume = false;         // continue from out_dir/checkpoint.bin
   long long max_steps = -1;    // stop after this many steps as if interrupted (tests, batch limits)
   bool progress_tty = true;    // a live line when stderr is a terminal
+  RunObserver* observer = nullptr;  // gridsph run --view: sees snapshots, may pause or stop the run
 };
 
 // Exit codes: 0 completed, 2 bad input (thrown as InputError before anything runs),
