@@ -87,7 +87,9 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
   auto last_draw = t_open - std::chrono::seconds(1);
   double draw_s = 0;
   long long drawn = 0;
-  auto draw = [&] {
+  // shots: the screenshots asked for before this picture (and so after the frame they mean was
+  // handed over: take_fresh() runs after they are collected).
+  auto draw = [&](const std::vector<std::string>& shots) {
     OverlayInfo info;
     info.title = title;
     if (have) {
@@ -106,11 +108,6 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
     draw_s += secs(Clock::now() - t0);
     ++drawn;
     last_draw = Clock::now();
-    std::vector<std::string> shots;
-    {
-      std::lock_guard lk(m_);
-      shots.swap(shots_);
-    }
     for (const auto& s : shots) {
       try {
         viewer->save_png(s);
@@ -119,6 +116,12 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
         fmt::print(stderr, "gridsph: view: {}\n", e.what());
       }
     }
+  };
+  auto take_shots = [&] {
+    std::vector<std::string> shots;
+    std::lock_guard lk(m_);
+    shots.swap(shots_);
+    return shots;
   };
   auto take_fresh = [&] {
     std::lock_guard lk(m_);
@@ -181,31 +184,28 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
         stop_ = true;
         cv_.notify_all();
       }
-      bool shots_pending;
-      {
-        std::lock_guard lk(m_);
-        shots_pending = !shots_.empty();
-      }
+      const auto shots = take_shots();
       const auto t0 = Clock::now();
-      const bool due = secs(t0 - last_draw) >= min_interval() || shots_pending || hold_;
+      const bool due = secs(t0 - last_draw) >= min_interval() || !shots.empty() || hold_;
       bool took = false;
       if (due && take_fresh()) {
         viewer->show(front->vf);
         have = took = true;
       }
-      if (took || viewer->needs_redraw() || shots_pending || secs(Clock::now() - last_draw) > 1.0) {
-        draw();
+      if (took || viewer->needs_redraw() || !shots.empty() || secs(Clock::now() - last_draw) > 1.0) {
+        draw(shots);
         const double busy = secs(Clock::now() - t0);
         if (drawn > 2)  // the first pictures compile shaders (a software renderer JIT-compiles them)
           busy_ema = busy_ema > 0 ? 0.8 * busy_ema + 0.2 * busy : busy;
       }
     }
     // closing: the last frame handed over, and the screenshots asked for
+    const auto shots = take_shots();
     if (take_fresh()) {
       viewer->show(front->vf);
       have = true;
     }
-    draw();
+    draw(shots);
   } catch (const std::exception& e) {
     // The window failed mid-run: the run goes on unwatched.
     report_.error = e.what();

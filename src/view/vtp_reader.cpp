@@ -88,6 +88,13 @@ Snapshot read_vtp(const std::string& path, int dim) {
     a.offset = std::stoull(attr(tag, "offset"));
     arrays[attr(tag, "Name")] = a;
   }
+  if (buf.find("</AppendedData>", data0) == std::string::npos || buf.rfind("</VTKFile>") == std::string::npos)
+    throw fail("truncated (no </AppendedData> and </VTKFile> after the data)");
+  for (const auto& [name, a] : arrays) {
+    const size_t at = data0 + a.offset;
+    if (at + 8 > buf.size() || at + 8 + load<uint64_t>(buf.data() + at) > buf.size())
+      throw fail(fmt::format("array '{}' lies past the end of the file", name));
+  }
   auto block = [&](const char* name, int comps, bool required) -> std::pair<const char*, const ArrayTag*> {
     const auto it = arrays.find(name);
     if (it == arrays.end()) {
