@@ -3,8 +3,14 @@ include(GoogleTest)
 
 # Every *_test.cpp below tests/ goes into one executable; ctest lists each TEST separately.
 file(GLOB_RECURSE GRIDSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(NOT GRIDSPH_VIEW)  # tests/view/ tests the view library (the window itself: cli/test_view.py)
+  list(FILTER GRIDSPH_TEST_SOURCES EXCLUDE REGEX "/view/[^/]*_test\\.cpp$")
+endif()
 add_executable(gridsph_tests ${GRIDSPH_TEST_SOURCES})
 target_link_libraries(gridsph_tests PRIVATE gridsph_lib GTest::gtest_main)
+if(GRIDSPH_VIEW)
+  target_link_libraries(gridsph_tests PRIVATE gridsph_view)
+endif()
 target_include_directories(gridsph_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(gridsph_tests PRIVATE
   GRIDSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,0 +1,293 @@
+#!/usr/bin/python3
+"""End-to-end tests of the view (issue 15): `gridsph run --view` and `gridsph view`.
+
+Each test that needs a display starts its own Xvfb (a free display number, 1280x1024x24) with
+Mesa's software renderer (LIBGL_ALWAYS_SOFTWARE=1) and stops it at the end. Checks:
+- `run --view` of the default 2D dam break for 50 steps, with a screenshot taken by the program
+  itself (--view-screenshot): the pixels where the water column stands are coloured with the
+  colour map, those well above it are background (the framing is the documented one of
+  src/view/camera.hpp, computed here from the first frame's bounding box);
+- `view --screenshot` of a finished run at a frame's time matches an independent rendering of
+  the same frame (read with python3-vtk9, drawn with numpy by the rules of colormap.hpp and
+  renderer.hpp) within a small tolerance, and two renderings are identical;
+- `--view` without a display stops with exit 2 and a message before anything is written;
+- gauges.csv and the frames of runs with and without --view are byte-identical;
+- a compare folder can be coloured by the distance to double.
+A gridsph built without the view fails these tests (CI installs GLFW): they never skip.
+Run by ctest with GRIDSPH_BIN and GRIDSPH_SOURCE_DIR set; prints 'N passed, M failed'.
+"""
+import contextlib
+import filecmp
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+
+import numpy as np
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+
+BIN = os.environ.get("GRIDSPH_BIN", "build/gridsph")
+SRC = os.environ.get("GRIDSPH_SOURCE_DIR", ".")
+TMP = tempfile.mkdtemp(prefix="gridsph_view_")
+A = 0.05715            # the dam break's length scale [m]
+DX = A / 32            # its particle spacing
+BACKGROUND = np.array([33, 33, 38])   # colormap.hpp kBackgroundRgb
+PANEL = 220            # overlay.hpp Overlay::kPanelWidth
+MARGIN = 0.05          # camera.hpp Camera::kMargin
+SHORT = ["--set", "time.t_end=0.04", "--set", "time.output_interval=0.005", "--set", "time.frame_every=1",
+         "--threads", "1", "--quiet"]
+
+
+def viridis_table():
+    from matplotlib import cm
+    return np.array([[int(round(c * 255)) for c in rgb] for rgb in cm.get_cmap("viridis").colors], dtype=np.int64)
+
+
+VIRIDIS = viridis_table()
+
+
+@contextlib.contextmanager
+def xvfb():
+    """A private X server; yields the environment to run gridsph under it."""
+    exe = shutil.which("Xvfb")
+    assert exe, "Xvfb not found: install xvfb (scripts/install_deps.sh)"
+    for n in range(90, 190):
+        if os.path.exists(f"/tmp/.X11-unix/X{n}") or os.path.exists(f"/tmp/.X{n}-lock"):
+            continue
+        p = subprocess.Popen([exe, f":{n}", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        deadline = time.time() + 15
+        while time.time() < deadline and p.poll() is None and not os.path.exists(f"/tmp/.X11-unix/X{n}"):
+            time.sleep(0.05)
+        if p.poll() is not None:
+            continue  # lost a race for this number: try the next
+        try:
+            env = dict(os.environ, DISPLAY=f":{n}", LIBGL_ALWAYS_SOFTWARE="1")
+            yield env
+        finally:
+            p.terminate()
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+        return
+    raise AssertionError("no free X display number in :90..:189")
+
+
+def run(args, env=None, timeout=300):
+    return subprocess.run([BIN] + args, capture_output=True, text=True, env=env, timeout=timeout)
+
+
+def read_png(path):
+    r = vtk.vtkPNGReader()
+    r.SetFileName(path)
+    r.Update()
+    img = r.GetOutput()
+    w, h, _ = img.GetDimensions()
+    a = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(h, w, -1)[:, :, :3]
+    return a[::-1].astype(np.int64)  # VTK's rows start at the bottom
+
+
+def read_frame(path):
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    pd = r.GetOutput()
+    arr = lambda name: vtk_to_numpy(pd.GetPointData().GetArray(name))
+    return {"pos": vtk_to_numpy(pd.GetPoints().GetData()), "type": arr("type"), "speed": arr("speed"),
+            "pressure": arr("pressure"), "density": arr("density")}
+
+
+def framing(first_frame_pos, width, height):
+    """camera.hpp: the first frame's bounding box, 5 % margin each side, fitted into the plot area."""
+    lo, hi = first_frame_pos.min(axis=0), first_frame_pos.max(axis=0)
+    c = 0.5 * (lo + hi)
+    wp = width - PANEL
+    s = min(wp / ((hi[0] - lo[0]) * (1 + 2 * MARGIN)), height / ((hi[1] - lo[1]) * (1 + 2 * MARGIN)))
+    col = lambda x: wp / 2 + (x - c[0]) * s
+    row = lambda y: height / 2 - (y - c[1]) * s
+    return col, row, s, wp
+
+
+def coloured(px):
+    return np.abs(px - BACKGROUND).max(axis=-1) > 10
+
+
+def in_viridis(px):
+    flat = px.reshape(-1, 3)
+    keys = set(map(tuple, VIRIDIS.tolist()))
+    return np.array([tuple(p) in keys for p in flat.tolist()]).reshape(px.shape[:-1])
+
+
+def fail_if_no_view():
+    r = run(["view", TMP])
+    assert "built without the live view" not in r.stderr, \
+        "this gridsph has no view (GLFW, libepoxy, Dear ImGui or stb missing at configure time): " + r.stderr
+
+
+def test_help_names_the_view_options():
+    r = run(["run", "--help"])
+    assert r.returncode == 0 and "--view" in r.stdout and "--view-screenshot" in r.stdout, r.stdout
+    r = run(["view", "--help"])
+    assert r.returncode == 0 and "--screenshot" in r.stdout and "--time" in r.stdout, r.stdout
+    fail_if_no_view()
+
+
+def test_no_display_exit_2_before_anything_runs():
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    out = os.path.join(TMP, "nodisplay")
+    r = run(["run", "--view", "--out", out] + SHORT, env=env)
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert "DISPLAY" in r.stderr and "--view" in r.stderr, r.stderr
+    assert not os.path.exists(out), "the run started although no window could be opened"
+    fail_if_no_view()
+    ref = os.path.join(TMP, "nodisplay_ref")
+    assert run(["run", "--out", ref, "--max-steps", "5"] + SHORT).returncode == 130
+    r = run(["view", ref, "--screenshot", os.path.join(TMP, "x.png")], env=env)
+    assert r.returncode == 2 and "DISPLAY" in r.stderr, (r.returncode, r.stderr)
+
+
+def test_live_view_screenshot_shows_the_water_column():
+    fail_if_no_view()
+    out = os.path.join(TMP, "live")
+    shot = os.path.join(TMP, "live.png")
+    with xvfb() as env:
+        r = run(["run", "--view", "--max-steps", "50", "--view-screenshot", shot, "--out", out, "--threads", "1",
+                 "--quiet"], env=env)
+    assert r.returncode == 130, (r.returncode, r.stderr)  # --max-steps stops as an interrupt does
+    assert "view:" in r.stderr and "snapshots took" in r.stderr, r.stderr
+    info = json.load(open(os.path.join(out, "run.json")))
+    assert info["status"] == "interrupted" and info["steps"] == 50
+    assert os.path.exists(os.path.join(out, "checkpoint.bin"))
+    img = read_png(shot)
+    h, w, _ = img.shape
+    assert (w, h) == (1024, 768), (w, h)
+    first = read_frame(os.path.join(out, "frames", "frame_000000.vtp"))
+    col, row, s, wp = framing(first["pos"], w, h)
+    assert s * DX > 3, s * DX  # a particle spans a few pixels
+    c0, c1 = int(math.ceil(col(DX))), int(col(A - DX))
+    r0, r1 = int(math.ceil(row(2 * A - DX))), int(row(DX))
+    water = img[r0:r1, c0:c1]
+    assert water.size > 1000 * 3, water.shape
+    frac = coloured(water).mean()
+    assert frac > 0.99, f"only {frac:.3f} of the water column's pixels are coloured"
+    assert in_viridis(water).mean() > 0.99, "the water is not drawn in the colour map"
+    r2, r3 = int(math.ceil(row(4.5 * A))), int(row(2.3 * A))
+    above = img[r2:r3, c0:c1]
+    assert above.size > 1000 * 3 and not coloured(above).any(), "pixels above the column are not background"
+    # the boundary particles (tank floor below the column) are drawn too
+    floor = img[int(row(-DX)) - 1:int(row(-DX)) + 2, c0:c1]
+    assert coloured(floor).mean() > 0.9
+
+
+def independent_rendering(frame, first, field, width, height):
+    """The plot area as renderer.hpp draws it: discs of diameter 1.5 dx s, boundary first."""
+    col, row, s, wp = framing(first["pos"], width, height)
+    img = np.tile(BACKGROUND, (height, wp, 1))
+    fluid = frame["type"] == 0
+    vals = frame[field].astype(np.float32)
+    hi = np.float32(vals[fluid].max())
+    lo = np.float32(vals[fluid].min()) if field == "density" else np.float32(0)
+    if not hi > lo:
+        hi = np.float32(lo + 1)
+    u = np.clip((vals - lo) / (hi - lo), 0, 1)
+    idx = np.minimum(np.floor(256 * u).astype(np.int64), 255)
+    grey = np.array([140, 140, 148])
+    radius = max(1.0, 1.5 * DX * s) / 2
+    order = list(np.nonzero(~fluid)[0]) + list(np.nonzero(fluid)[0])
+    for i in order:
+        x, y = col(frame["pos"][i][0]), row(frame["pos"][i][1])
+        ca, cb = max(0, int(x - radius) - 1), min(wp, int(x + radius) + 2)
+        ra, rb = max(0, int(y - radius) - 1), min(height, int(y + radius) + 2)
+        if ca >= cb or ra >= rb:
+            continue
+        cc, rr = np.meshgrid(np.arange(ca, cb) + 0.5, np.arange(ra, rb) + 0.5)
+        inside = (cc - x) ** 2 + (rr - y) ** 2 <= radius * radius
+        img[ra:rb, ca:cb][inside] = VIRIDIS[idx[i]] if fluid[i] else grey
+    return img
+
+
+def test_replay_screenshot_matches_an_independent_rendering():
+    fail_if_no_view()
+    out = os.path.join(TMP, "finished")
+    assert run(["run", "--out", out] + SHORT).returncode == 0
+    shots = [os.path.join(TMP, f"replay_{k}.png") for k in (1, 2)]
+    with xvfb() as env:
+        for shot in shots:
+            r = run(["view", out, "--screenshot", shot, "--time", "0.02", "--color", "pressure"], env=env)
+            assert r.returncode == 0, (r.returncode, r.stderr)
+            assert "t = 0.02 s" in r.stderr, r.stderr
+        r = run(["view", out, "--screenshot", os.path.join(TMP, "small.png"), "--size", "640x480"], env=env)
+        assert r.returncode == 0, r.stderr
+        assert read_png(os.path.join(TMP, "small.png")).shape == (480, 640, 3)
+        r = run(["view", out, "--screenshot", os.path.join(TMP, "bad.png"), "--color", "distance"], env=env)
+        assert r.returncode == 2 and "compare" in r.stderr, (r.returncode, r.stderr)
+    a, b = read_png(shots[0]), read_png(shots[1])
+    assert (a == b).all(), "two renderings of the same frame differ"
+    h, w, _ = a.shape
+    frames = sorted(f for f in os.listdir(os.path.join(out, "frames")) if f.startswith("frame_"))
+    first = read_frame(os.path.join(out, "frames", frames[0]))
+    frame = read_frame(os.path.join(out, "frames", "frame_000004.vtp"))  # t = 0.02 s
+    ref = independent_rendering(frame, first, "pressure", w, h)
+    got = a[:, :ref.shape[1]]
+    differ = np.abs(got - ref).max(axis=-1) > 8
+    frac = differ.mean()
+    # only the rims of discs may differ (the rasteriser's inside test, float rounding of u); with
+    # Debian 12's Mesa (llvmpipe) none do, and a 1 % error in the framing makes 4 % differ
+    assert frac < 0.002, f"{frac:.4f} of the plot area differs from the independent rendering"
+    assert coloured(ref).mean() > 0.05  # the comparison is about something
+
+
+def test_gauges_bit_identical_with_and_without_view():
+    fail_if_no_view()
+    plain = os.path.join(TMP, "plain")
+    viewed = os.path.join(TMP, "viewed")
+    assert run(["run", "--out", plain] + SHORT).returncode == 0
+    with xvfb() as env:
+        r = run(["run", "--view", "--out", viewed] + SHORT, env=env)
+    assert r.returncode == 0, (r.returncode, r.stderr)
+    assert filecmp.cmp(os.path.join(plain, "gauges.csv"), os.path.join(viewed, "gauges.csv"), shallow=False), \
+        "gauges.csv differs with --view"
+    fa = sorted(os.listdir(os.path.join(plain, "frames")))
+    assert fa == sorted(os.listdir(os.path.join(viewed, "frames"))) and len(fa) == 9, fa
+    for f in fa:
+        assert filecmp.cmp(os.path.join(plain, "frames", f), os.path.join(viewed, "frames", f), shallow=False), f
+
+
+def test_compare_folder_coloured_by_distance():
+    fail_if_no_view()
+    cmp_dir = os.path.join(TMP, "compare")
+    r = run(["compare", "--modes", "grid", "--no-plots", "--out", cmp_dir, "--set", "time.t_end=0.02", "--set",
+             "time.output_interval=0.005", "--set", "time.frame_every=1", "--threads", "1"])
+    assert r.returncode == 0, r.stderr
+    shot = os.path.join(TMP, "distance.png")
+    with xvfb() as env:
+        r = run(["view", cmp_dir, "--screenshot", shot, "--color", "distance"], env=env)
+    assert r.returncode == 0, (r.returncode, r.stderr)
+    assert "coloured by distance" in r.stderr, r.stderr
+    img = read_png(shot)
+    assert coloured(img[:, :img.shape[1] - PANEL]).mean() > 0.05
+
+
+if __name__ == "__main__":
+    passed = failed = 0
+    for name, fn in list(globals().items()):
+        if name.startswith("test_") and callable(fn):
+            try:
+                fn()
+                passed += 1
+                print(f"ok   {name}")
+            except Exception:
+                failed += 1
+                print(f"FAIL {name}")
+                traceback.print_exc()
+    shutil.rmtree(TMP, ignore_errors=True)
+    print(f"{passed} passed, {failed} failed")
+    sys.exit(1 if failed else 0)
