@@ -7,6 +7,10 @@
 #include <filesystem>
 #include <future>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include "view/viewer.hpp"
 #include "view/window.hpp"
 
@@ -66,6 +70,9 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
     lo[d] = lo_in[d];
     hi[d] = hi_in[d];
   }
+  // The window thread, and the rasteriser threads a software renderer starts from it, run at a
+  // lower priority than the solver: where they share its cores, the solver goes first.
+  setpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)), kNice);
   std::unique_ptr<Viewer> viewer;
   try {
     viewer = std::make_unique<Viewer>(1024, 768, title, true, dim, spacing, lo, hi);
@@ -142,13 +149,11 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
         std::lock_guard lk(m_);
         if (closing_) break;
       }
+      // The loop never wakes this thread (no X11 traffic on the solver's thread): it looks for a
+      // new frame when its pacing allows the next picture, or on input.
       const double since_draw = secs(Clock::now() - last_draw);
-      bool fresh_waiting;
-      {
-        std::lock_guard lk(m_);
-        fresh_waiting = fresh_;
-      }
-      viewer->window().wait_events(fresh_waiting ? std::max(1e-3, min_interval() - since_draw) : 0.25);
+      min_interval_s_ = min_interval();
+      viewer->window().wait_events(std::clamp(min_interval() - since_draw, 1e-3, 0.25));
       for (auto a : viewer->take_actions()) {
         std::lock_guard lk(m_);
         switch (a) {
@@ -259,7 +264,6 @@ void LiveView::submit(const Snapshot& s, const LiveStats& st) {
     std::lock_guard lk(m_);
     std::swap(back_, ready_);
     fresh_ = true;
-    if (alive_) Window::wake();
     if (pause_pending_) {
       pause_pending_ = false;
       paused_ = true;
@@ -280,7 +284,8 @@ void LiveView::submit(const Snapshot& s, const LiveStats& st) {
   cost_ema_ = snapshots_ == 1 ? cost : 0.8 * cost_ema_ + 0.2 * cost;
   if (step_ema_ > 0) {
     const double k_cost = std::ceil(cost_ema_ / (kBudget * step_ema_));
-    const double k_rate = std::ceil(1.0 / (kMaxFps * step_ema_));
+    // no more snapshots than the window takes in (it paces itself: kMaxFps, kDrawDuty)
+    const double k_rate = std::ceil(std::max(1.0 / kMaxFps, min_interval_s_.load()) / step_ema_);
     k_ = int(std::clamp(std::max(k_cost, k_rate), 1.0, 1e7));
   }
   next_ = st.step + k_;

@@ -7,8 +7,9 @@
 // window takes its next picture from (two pointer swaps under a mutex: the solver never waits
 // for drawing). How often: every k steps, k adapted from the measured cost of a snapshot and of
 // a step so that snapshots take at most kBudget (5 %) of the loop's time, and never more often
-// than the window shows them (kMaxFps, and the window thread busy at most kDrawDuty of the
-// time: with a software renderer it shares the solver's cores). Keys: space pause/resume (the loop waits in
+// than the window takes them in (kMaxFps, and the window thread busy at most kDrawDuty of the
+// time: with a software renderer it shares the solver's cores; it also runs at a lower
+// priority, kNice, and the solver's thread never wakes it). Keys: space pause/resume (the loop waits in
 // wait_while_paused()), s one step, q/Esc or closing the window stop the run as SIGINT does.
 #include <atomic>
 #include <chrono>
@@ -43,6 +44,7 @@ class LiveView : public RunObserver {
   static constexpr double kBudget = 0.05;  // aim: snapshots cost <= 5 % of the loop (issue: < 10 %)
   static constexpr double kMaxFps = 30;
   static constexpr double kDrawDuty = 0.1;  // the window thread's share of a core, at most
+  static constexpr int kNice = 10;          // the window thread's priority below the solver's
 
   // Opens the window on its own thread. Throws ViewUnavailable with a clear message when no
   // display can be opened (no DISPLAY, no X server, no GL 3.3). spacing: the case's dx (0: from
@@ -79,6 +81,7 @@ class LiveView : public RunObserver {
   int step_tokens_ = 0;
   std::vector<std::string> shots_;
   std::atomic<bool> stop_{false}, hold_{false}, force_{false}, pause_pending_{false}, inert_{false};
+  std::atomic<double> min_interval_s_{0};  // the window's pacing: seconds between pictures
   LiveViewReport report_;
 
   // the loop's thread only

@@ -60,7 +60,7 @@ void Overlay::build(const OverlayInfo& in, ReplayControls* rc, int w, int h) {
   if (!in.frame_text.empty()) ImGui::TextUnformatted(in.frame_text.c_str());
   ImGui::Text("particles %zu", in.particles);
   ImGui::Text("lost %lld", in.lost);
-  ImGui::Text("%.1f frames/s", in.fps);
+  if (in.fps > 0) ImGui::Text("%.1f frames/s", in.fps);
   if (!in.status.empty()) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "%s", in.status.c_str());
   ImGui::Separator();
   ImGui::TextUnformatted(field_label(in.field));

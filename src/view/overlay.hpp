@@ -17,7 +17,7 @@ struct OverlayInfo {
   long long step = -1;      // < 0: not shown
   double steps_per_s = -1;  // < 0: not shown
   long long lost = 0;
-  double fps = 0;
+  double fps = 0;           // 0: not shown (a screenshot)
   size_t particles = 0;
   ColorField field = ColorField::speed;
   FieldRange range;

@@ -168,11 +168,14 @@ void ParticleRenderer::draw(const Camera& cam, const Viewport& vp, const DrawPar
   glBindVertexArray(vao_);
   // boundary first, fluid over it
   if (p.show_boundary && nb_ > 0) {
+    // in 3D the walls would hide the fluid: their particles are drawn as small beads
+    if (p.dim == 3) glUniform1f(u_size_, float(kBoundaryBead3d * p.spacing * scale));
     glUniform1i(u_mode_, 1);
     glUniform3f(u_color_, kBoundaryRgb[0] / 255.f, kBoundaryRgb[1] / 255.f, kBoundaryRgb[2] / 255.f);
     glDrawArrays(GL_POINTS, GLint(nf_), GLsizei(nb_));
   }
   if (nf_ > 0) {
+    glUniform1f(u_size_, float(p.dim == 3 ? p.spacing * scale : 1.5 * p.spacing * scale));
     glUniform1i(u_mode_, 0);
     glDrawArrays(GL_POINTS, 0, GLsizei(nf_));
   }

@@ -2,7 +2,8 @@
 // OpenGL 3.3 core drawing of the particles: point sprites from one vertex buffer (4 floats per
 // particle, vertex_fill.hpp), fluid coloured through a 256-entry colour-map texture, boundary
 // in one colour; discs in 2D (diameter 1.5 dx, so that a lattice of spacing dx is covered
-// without gaps), shaded spheres of diameter dx in 3D with depth test. And the offscreen target
+// without gaps), shaded spheres of diameter dx in 3D with depth test (boundary particles there
+// as beads of kBoundaryBead3d dx, so that the walls do not hide the fluid). And the offscreen target
 // every picture is drawn into (then copied to the window, or read back for a PNG).
 #include <cstdint>
 #include <vector>
@@ -11,6 +12,8 @@
 #include "view/colormap.hpp"
 
 namespace gridsph::view {
+
+constexpr double kBoundaryBead3d = 0.3;
 
 struct DrawParams {
   int dim = 2;
