@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages gridsph needs to build, test and plot, and those of the live
-# view (GLFW, libepoxy, Dear ImGui, stb; Xvfb and Mesa's software renderer for its tests). Runs apt-get as root,
-# or through sudo for a normal user. CUDA is optional: when nvcc is present (it is not a Debian
+# view (GLFW, libepoxy, Dear ImGui, stb; Xvfb, Mesa's software renderer and xdotool for its
+# tests). Runs apt-get as root, or through sudo for a normal user. CUDA is optional: when nvcc is present (it is not a Debian
 # package here), the CUDA backend is built too.
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config
       libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev
       python3-vtk9 python3-matplotlib
-      libglfw3-dev libepoxy-dev libimgui-dev libstb-dev xvfb xauth libgl1-mesa-dri)
+      libglfw3-dev libepoxy-dev libimgui-dev libstb-dev xvfb xauth libgl1-mesa-dri xdotool)
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 missing=()

@@ -243,7 +243,7 @@ bool LiveView::wants_frame(long long step) {
     if (dt > 0) step_ema_ = step_ema_ > 0 ? 0.95 * step_ema_ + 0.05 * dt : dt;
   }
   pending_cost_ = pending_pause_ = 0;
-  last_ = now;
+  last_ = t_mark_ = now;
   const bool forced = force_.load(std::memory_order_relaxed) && force_.exchange(false);
   if (forced || step >= next_) {
     frame_t0_ = now;
@@ -271,6 +271,7 @@ void LiveView::submit(const Snapshot& s, const LiveStats& st) {
     }
   }
   const auto t1 = Clock::now();
+  t_mark_ = t1;
   const double cost = secs(t1 - t0);
   frame_open_ = false;
   snapshot_s_ += cost;
@@ -279,7 +280,7 @@ void LiveView::submit(const Snapshot& s, const LiveStats& st) {
   if (!started_) {  // a frame the loop forced before ever asking
     started_ = true;
     t_first_ = t0;
-    last_ = t1;
+    last_ = t_mark_ = t1;
   }
   cost_ema_ = snapshots_ == 1 ? cost : 0.8 * cost_ema_ + 0.2 * cost;
   if (step_ema_ > 0) {
@@ -302,9 +303,11 @@ void LiveView::wait_while_paused() {
       force_ = true;  // show the state after this step
     }
   }
-  const double w = secs(Clock::now() - t0);
+  const auto t1 = Clock::now();
+  const double w = secs(t1 - t0);
   pending_pause_ += w;
   paused_s_ += w;
+  t_mark_ = t1;
 }
 
 void LiveView::request_screenshot(const std::string& png_path) {
@@ -325,7 +328,7 @@ LiveViewReport LiveView::close() {
   closed_ = true;
   report_.snapshots = snapshots_;
   report_.k_final = k_;
-  report_.loop_s = started_ ? std::max(0.0, secs(last_ - t_first_) - paused_s_) : 0;
+  report_.loop_s = started_ ? std::max(0.0, secs(t_mark_ - t_first_) - paused_s_) : 0;
   report_.solver_slowdown = report_.loop_s > 0 ? snapshot_s_ / report_.loop_s : 0;
   return report_;
 }

@@ -87,7 +87,7 @@ class LiveView : public RunObserver {
   // the loop's thread only
   std::unique_ptr<Frame> back_;
   bool started_ = false, frame_open_ = false, closed_ = false;
-  Clock::time_point t_first_, last_, frame_t0_;
+  Clock::time_point t_first_, last_, frame_t0_, t_mark_;  // t_mark_: the loop's last call
   double step_ema_ = 0, cost_ema_ = 0, pending_cost_ = 0, pending_pause_ = 0, snapshot_s_ = 0, paused_s_ = 0;
   long long next_ = 0, snapshots_ = 0;
   int k_ = 1;

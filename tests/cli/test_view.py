@@ -12,7 +12,9 @@ Mesa's software renderer (LIBGL_ALWAYS_SOFTWARE=1) and stops it at the end. Chec
   renderer.hpp) within a small tolerance, and two renderings are identical;
 - `--view` without a display stops with exit 2 and a message before anything is written;
 - gauges.csv and the frames of runs with and without --view are byte-identical;
-- a compare folder can be coloured by the distance to double.
+- a compare folder can be coloured by the distance to double;
+- the keys, sent with xdotool: space pauses (two screenshots with 'p' show the same step), 's'
+  lets one step through, 'q' stops the run as SIGINT does (exit 130, a resumable checkpoint).
 A gridsph built without the view fails these tests (CI installs GLFW): they never skip.
 Run by ctest with GRIDSPH_BIN and GRIDSPH_SOURCE_DIR set; prints 'N passed, M failed'.
 """
@@ -274,6 +276,69 @@ def test_compare_folder_coloured_by_distance():
     assert "coloured by distance" in r.stderr, r.stderr
     img = read_png(shot)
     assert coloured(img[:, :img.shape[1] - PANEL]).mean() > 0.05
+
+
+def wait_for(pred, timeout, what):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        v = pred()
+        if v:
+            return v
+        time.sleep(0.05)
+    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+
+
+def test_keys_pause_step_screenshot_quit():
+    fail_if_no_view()
+    xdo = shutil.which("xdotool")
+    assert xdo, "xdotool not found: install it (scripts/install_deps.sh)"
+    out = os.path.join(TMP, "keys")
+    shots = os.path.join(out, "screenshots")
+    with xvfb() as env:
+        p = subprocess.Popen([BIN, "run", "--view", "--out", out, "--t-end", "2", "--threads", "1", "--quiet"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+        try:
+            def window():
+                r = subprocess.run([xdo, "search", "--name", "gridsph run"], capture_output=True, text=True, env=env)
+                return r.stdout.split()[0] if r.returncode == 0 and r.stdout.split() else None
+            win = wait_for(window, 60, "the window")
+            key = lambda k: subprocess.run([xdo, "key", "--window", win, k], env=env, check=True)
+            wait_for(lambda: os.path.exists(os.path.join(out, "gauges.csv")), 60, "the run to start")
+            time.sleep(0.5)
+            key("space")
+            time.sleep(1.0)
+
+            def shot():
+                before = set(os.listdir(shots)) if os.path.isdir(shots) else set()
+                key("p")
+                new = wait_for(lambda: set(os.listdir(shots)) - before if os.path.isdir(shots) else None,
+                               30, "a screenshot")
+                return sorted(new)[0]
+
+            a = shot()
+            os.remove(os.path.join(shots, a))
+            b = shot()
+            assert a == b, f"the run went on while paused: {a} then {b}"
+            key("s")
+            time.sleep(1.0)
+            c = shot()
+            step = lambda name: int(name.split("_")[-1].split(".")[0])
+            assert step(c) == step(b) + 1, f"'s' did not let one step through: {b} then {c}"
+            img = read_png(os.path.join(shots, c))
+            assert coloured(img[:, :img.shape[1] - PANEL]).mean() > 0.05
+            key("q")
+            _, err = p.communicate(timeout=120)
+        finally:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+    assert p.returncode == 130, (p.returncode, err)
+    info = json.load(open(os.path.join(out, "run.json")))
+    assert info["status"] == "interrupted" and info["steps"] == step(c) + 1, (info["steps"], c)
+    assert os.path.exists(os.path.join(out, "frames", f"last_step_{info['steps']:08d}.vtp"))
+    r = run(["run", "--resume", out, "--max-steps", "5", "--quiet"])
+    assert r.returncode == 130, r.stderr
+    assert json.load(open(os.path.join(out, "run.json")))["steps"] == info["steps"] + 5
 
 
 if __name__ == "__main__":
