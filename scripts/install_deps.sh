@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages gridsph needs to build, test and plot, and those of the live
 # view (GLFW, libepoxy, Dear ImGui, stb; Xvfb, Mesa's software renderer and xdotool for its
-# tests). Runs apt-get as root, or through sudo for a normal user. CUDA is optional: when nvcc is present (it is not a Debian
-# package here), the CUDA backend is built too.
+# tests). Runs apt-get as root, or through sudo for a normal user. CUDA is optional: when nvcc
+# is present (it is not a Debian package here), the CUDA backend is built too.
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config
       libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
