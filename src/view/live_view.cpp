@@ -115,7 +115,10 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
     draw_s += secs(Clock::now() - t0);
     ++drawn;
     last_draw = Clock::now();
-    for (const auto& s : shots) {
+    for (std::string s : shots) {
+      if (s.empty())
+        s = (std::filesystem::path(screenshot_dir_) / fmt::format("view_step_{:08d}.png", have ? front->st.step : 0))
+                .string();
       try {
         viewer->save_png(s);
         fmt::print(stderr, "gridsph: view: screenshot {}\n", s);
@@ -176,9 +179,7 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
             break;
           case Viewer::Action::step_back: break;  // a live run cannot go back
           case Viewer::Action::screenshot:
-            shots_.push_back((std::filesystem::path(screenshot_dir_) /
-                              fmt::format("view_step_{:08d}.png", have ? front->st.step : 0))
-                                 .string());
+            shots_.emplace_back();  // named after the frame it shows, when it is taken
             viewer->mark_dirty();
             break;
           case Viewer::Action::quit: stop_ = true; break;
@@ -260,6 +261,7 @@ void LiveView::submit(const Snapshot& s, const LiveStats& st) {
   back_->vf.snap.t = st.t;
   back_->vf.snap.step = st.step;
   back_->st = st;
+  bool paused;
   {
     std::lock_guard lk(m_);
     std::swap(back_, ready_);
@@ -269,7 +271,9 @@ void LiveView::submit(const Snapshot& s, const LiveStats& st) {
       paused_ = true;
       hold_ = true;
     }
+    paused = paused_;
   }
+  if (paused) fmt::print(stderr, "gridsph: view: paused at step {}, t = {:.9g} s\n", st.step, st.t);
   const auto t1 = Clock::now();
   t_mark_ = t1;
   const double cost = secs(t1 - t0);

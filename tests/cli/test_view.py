@@ -292,11 +292,16 @@ def test_keys_pause_step_screenshot_quit():
     fail_if_no_view()
     xdo = shutil.which("xdotool")
     assert xdo, "xdotool not found: install it (scripts/install_deps.sh)"
+    import re
+    import threading
     out = os.path.join(TMP, "keys")
     shots = os.path.join(out, "screenshots")
+    lines = []
     with xvfb() as env:
         p = subprocess.Popen([BIN, "run", "--view", "--out", out, "--t-end", "2", "--threads", "1", "--quiet"],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
+        reader = threading.Thread(target=lambda: lines.extend(iter(p.stderr.readline, "")), daemon=True)
+        reader.start()
         try:
             def window():
                 r = subprocess.run([xdo, "search", "--name", "gridsph run"], capture_output=True, text=True, env=env)
@@ -305,36 +310,44 @@ def test_keys_pause_step_screenshot_quit():
             key = lambda k: subprocess.run([xdo, "key", "--window", win, k], env=env, check=True)
             wait_for(lambda: os.path.exists(os.path.join(out, "gauges.csv")), 60, "the run to start")
             time.sleep(0.5)
-            key("space")
-            time.sleep(1.0)
+
+            def paused_steps():
+                return [int(m.group(1)) for m in (re.search(r"paused at step (\d+)", l) for l in list(lines)) if m]
+
+            key("space")  # the run stops at its next step and says so
+            n = wait_for(lambda: paused_steps(), 60, "the pause")[-1]
 
             def shot():
                 before = set(os.listdir(shots)) if os.path.isdir(shots) else set()
                 key("p")
                 new = wait_for(lambda: set(os.listdir(shots)) - before if os.path.isdir(shots) else None,
-                               30, "a screenshot")
+                               60, "a screenshot")
                 return sorted(new)[0]
 
+            step = lambda name: int(name.split("_")[-1].split(".")[0])
             a = shot()
+            assert step(a) == n, (a, n)
             os.remove(os.path.join(shots, a))
+            time.sleep(0.5)
             b = shot()
             assert a == b, f"the run went on while paused: {a} then {b}"
             key("s")
-            time.sleep(1.0)
+            wait_for(lambda: paused_steps()[-1] == n + 1, 60, "one step")
             c = shot()
-            step = lambda name: int(name.split("_")[-1].split(".")[0])
-            assert step(c) == step(b) + 1, f"'s' did not let one step through: {b} then {c}"
+            assert step(c) == n + 1, f"'s' did not let exactly one step through: {b} then {c}"
             img = read_png(os.path.join(shots, c))
             assert coloured(img[:, :img.shape[1] - PANEL]).mean() > 0.05
             key("q")
-            _, err = p.communicate(timeout=120)
+            p.wait(timeout=120)
+            reader.join(timeout=10)
         finally:
             if p.poll() is None:
                 p.kill()
                 p.wait()
-    assert p.returncode == 130, (p.returncode, err)
+    assert p.returncode == 130, (p.returncode, "".join(lines))
     info = json.load(open(os.path.join(out, "run.json")))
-    assert info["status"] == "interrupted" and info["steps"] == step(c) + 1, (info["steps"], c)
+    # paused after the frame of step n + 1, so the loop stops before step n + 2 starts
+    assert info["status"] == "interrupted" and info["steps"] == n + 2, (info["steps"], n)
     assert os.path.exists(os.path.join(out, "frames", f"last_step_{info['steps']:08d}.vtp"))
     r = run(["run", "--resume", out, "--max-steps", "5", "--quiet"])
     assert r.returncode == 130, r.stderr
