@@ -99,7 +99,7 @@ void add_run_command(CLI::App& app) {
       const view::LiveViewReport rep = live->close();
       if (!rep.error.empty()) fmt::print(stderr, "gridsph: view: the window failed during the run: {}\n", rep.error);
       fmt::print(stderr,
-                 "gridsph: view: {} pictures drawn ({:.1f} frames/s; the window could draw {:.0f}/s on {}); {} snapshots, "
+                 "gridsph: view: {} pictures drawn ({:.1f} frames/s; the window could draw {:.1f}/s on {}); {} snapshots, "
                  "the last every {} steps; snapshots took {:.2f} % of the loop's {:.2f} s\n",
                  rep.frames_drawn, rep.fps, rep.draw_fps, rep.renderer, rep.snapshots, rep.k_final,
                  100 * rep.solver_slowdown, rep.loop_s);
