@@ -15,6 +15,7 @@ WORK=$(mktemp -d /tmp/gridsph_view_measure.XXXXXX)
 XPID=""
 cleanup() { [ -n "$XPID" ] && kill "$XPID" 2>/dev/null || true; rm -rf "$WORK"; }
 trap cleanup EXIT
+trap "exit 130" INT TERM
 if [ -z "${DISPLAY:-}" ]; then
   for n in $(seq 90 189); do
     [ -e /tmp/.X11-unix/X$n ] || [ -e /tmp/.X$n-lock ] && continue
