@@ -17,6 +17,19 @@ option(GRIDSPH_BENCH "Build the micro-benchmarks (Google Benchmark)" ON)
 # time as C++ against an emulated device (src/cuda/emu), so that the CUDA tests run without a GPU.
 option(GRIDSPH_CUDA_EMULATION
   "Compile the CUDA backend's sources as C++ against an emulated device and run the CUDA tests on it" ON)
+# The live view (gridsph run --view, gridsph view): GLFW, libepoxy, Dear ImGui and stb from
+# Debian (scripts/install_deps.sh); on by default when all of them are found.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GLFW3 QUIET IMPORTED_TARGET glfw3)
+pkg_check_modules(EPOXY QUIET IMPORTED_TARGET epoxy)
+pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
+pkg_check_modules(STB QUIET IMPORTED_TARGET stb)
+if(GLFW3_FOUND AND EPOXY_FOUND AND IMGUI_FOUND AND STB_FOUND)
+  set(_view_default ON)
+else()
+  set(_view_default OFF)
+endif()
+option(GRIDSPH_VIEW "Build the OpenGL live view (needs glfw3, epoxy, imgui, stb)" ${_view_default})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
@@ -29,7 +42,6 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
 include(cmake/warnings.cmake)
@@ -68,10 +80,19 @@ else()
   set(GRIDSPH_CUDA_BACKEND gridsph_cuda_none)
 endif()
 
+if(GRIDSPH_VIEW)
+  add_subdirectory(src/view)
+endif()
+message(STATUS "gridsph: live view (GRIDSPH_VIEW) ${GRIDSPH_VIEW}")
+
 # ---- program --------------------------------------------------------------------------------
 file(GLOB GRIDSPH_APP_SOURCES CONFIGURE_DEPENDS apps/gridsph/*.cpp)
 add_executable(gridsph ${GRIDSPH_APP_SOURCES})
 target_link_libraries(gridsph PRIVATE gridsph_lib ${GRIDSPH_CUDA_BACKEND} CLI11::CLI11)
+if(GRIDSPH_VIEW)
+  target_link_libraries(gridsph PRIVATE gridsph_view)
+  target_compile_definitions(gridsph PRIVATE GRIDSPH_HAVE_VIEW=1)
+endif()
 gridsph_warnings(gridsph)
 
 # ---- tests and benchmarks -------------------------------------------------------------------

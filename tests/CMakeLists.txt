@@ -7,6 +7,9 @@ include(GoogleTest)
 #   gridsph_tests_emu  the CUDA backend's own code on the emulated device (GRIDSPH_CUDA_EMULATION);
 #                      only the CUDA runs (names containing "Cuda"), listed as emu.<name>
 file(GLOB_RECURSE GRIDSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(NOT GRIDSPH_VIEW)  # tests/view/ tests the view library (the window itself: cli/test_view.py)
+  list(FILTER GRIDSPH_TEST_SOURCES EXCLUDE REGEX "/view/[^/]*_test\\.cpp$")
+endif()
 add_library(gridsph_test_objects OBJECT ${GRIDSPH_TEST_SOURCES} support/backends.cpp)
 target_link_libraries(gridsph_test_objects PUBLIC gridsph_lib GTest::gtest)
 target_include_directories(gridsph_test_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -14,6 +17,9 @@ target_compile_definitions(gridsph_test_objects PUBLIC
   GRIDSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRIDSPH_BINARY="$<TARGET_FILE:gridsph>")
 gridsph_warnings(gridsph_test_objects)
+if(GRIDSPH_VIEW)
+  target_link_libraries(gridsph_test_objects PUBLIC gridsph_view)
+endif()
 
 add_executable(gridsph_tests support/main_host.cpp)
 target_link_libraries(gridsph_tests PRIVATE gridsph_test_objects gridsph_lib ${GRIDSPH_CUDA_BACKEND} GTest::gtest)

@@ -21,7 +21,7 @@
 #include "run/output_folder.hpp"
 #include "run/output_schedule.hpp"
 #include "run/progress.hpp"
-#include "run/run_observer.hpp"
+#include "model/run_observer.hpp"
 #include "run/run_report.hpp"
 
 namespace fs = std::filesystem;
@@ -125,18 +125,22 @@ class TimeLoop {
           checkpoint();
           next_checkpoint = (std::floor(ls_.t / ci) + 1) * ci;
         }
+        if (opt_.observer) opt_.observer->wait_while_paused();
         if (stop_requested(step0)) {
-          interrupt(res);
+          interrupt(res, step0, t_loop);
           break;
         }
         // NNPS, density, EOS, kick (1/2), momentum, external forces: the state at t_n.
         const double dt_stable = solver_.begin_step(ls_.dt_prev);
         account_lost();
         if (dt_first == 0) dt_first = dt_stable;
+        bool output_now = false;
         if (ls_.next_out < sched_.count() && ls_.t == sched_.time(ls_.next_out)) {
           output(sched_.is_frame(ls_.next_out), fmt::format("frame_{:06d}.vtp", ls_.next_out), true);
           ++ls_.next_out;
+          output_now = true;
         }
+        observe(ls_.next_out >= sched_.count(), output_now, step0, t_loop);
         if (ls_.next_out >= sched_.count()) {
           res.status = "completed";
           res.exit_code = kExitCompleted;
@@ -158,7 +162,6 @@ class TimeLoop {
         const double n_now = double(solver_.n_fluid() + solver_.n_boundary());
         particle_steps += n_now;
         progress.update(ls_.t, ls_.step - step0, n_now, ls_.lost);
-        observe(step0, t_loop);
       }
       if (res.status == "completed") checkpoint();
     } catch (const SolverError& e) {
@@ -193,10 +196,11 @@ class TimeLoop {
   // Interrupted: checkpoint the state as it is before begin_step (begin_step is a pure function
   // of it, so a resumed run continues bit for bit), then one more density/force pass for a
   // consistent last frame (not an output time, so not in the gauges), and stop.
-  void interrupt(RunResult& res) {
+  void interrupt(RunResult& res, long long step0, Clock::time_point t_loop) {
     checkpoint();
     solver_.begin_step(ls_.dt_prev);
     output(true, fmt::format("last_step_{:08d}.vtp", ls_.step), false);
+    observe(true, true, step0, t_loop);
     res.status = "interrupted";
     res.exit_code = kExitInterrupted;
     res.message = fmt::format("interrupted at step {}, t = {:.9g} s; resume with: gridsph run --resume {}", ls_.step,
@@ -240,19 +244,20 @@ class TimeLoop {
     out_.add_seconds(since(t0));
   }
 
-  // The live view: a snapshot when it asks for one (its own copy; the outputs are untouched),
-  // and a pause when the user asks for one.
-  void observe(long long step0, Clock::time_point t_loop) {
+  // The live view gets a copy of the state after the density/force pass, as the outputs do,
+  // when it asks for one (or `force`: the last state of the run); the output's snapshot is reused
+  // when one was taken at this step. Nothing here changes the run.
+  void observe(bool force, bool snap_is_current, long long step0, Clock::time_point t_loop) {
     RunObserver* o = opt_.observer;
-    if (!o) return;
-    if (o->wants_snapshot(ls_.step)) {
+    if (!o || !(force || o->wants_frame(ls_.step))) return;
+    if (!snap_is_current) {
       solver_.snapshot(view_snap_);
       view_snap_.t = ls_.t;
       view_snap_.step = ls_.step;
-      const double el = since(t_loop);
-      o->on_snapshot(view_snap_, RunProgress{ls_.t, ls_.step, el > 0 ? double(ls_.step - step0) / el : 0, ls_.lost});
     }
-    o->wait_while_paused();
+    const double el = since(t_loop);
+    o->submit(snap_is_current ? snap_ : view_snap_,
+              LiveStats{ls_.t, ls_.step, el > 0 ? double(ls_.step - step0) / el : 0, ls_.lost});
   }
 
   const CaseConfig& cfg_;

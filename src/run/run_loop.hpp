@@ -16,7 +16,7 @@ struct RunOptions {
   bool resume = false;         // continue from out_dir/checkpoint.bin
   long long max_steps = -1;    // stop after this many steps as if interrupted (tests, batch limits)
   bool progress_tty = true;    // a live line when stderr is a terminal
-  RunObserver* observer = nullptr;  // a live view (run/run_observer.hpp); null: none
+  RunObserver* observer = nullptr;  // gridsph run --view (model/run_observer.hpp): sees snapshots, may pause or stop the run
 };
 
 // Exit codes: 0 completed, 2 bad input (thrown as InputError before anything runs),
