@@ -30,8 +30,16 @@ if(TARGET gridsph_cuda_emu)
   add_executable(gridsph_tests_emu support/main_emulated.cpp)
   target_link_libraries(gridsph_tests_emu PRIVATE gridsph_test_objects gridsph_lib gridsph_cuda_emu GTest::gtest)
   add_dependencies(gridsph_tests_emu gridsph)
+  # The long runs (validation, rest, the dam break through its impact: thousands of steps) run
+  # with the device's host-access protection off (GRIDSPH_EMU_PROTECT=0: no mprotect per
+  # launch, ~20x faster launches); every other CUDA test keeps it on.
+  set(_emu_long "*MartinMoyce*:*HydrostaticTankStaysAtRest*:*DamBreakThroughWallImpact*")
   gtest_discover_tests(gridsph_tests_emu TEST_PREFIX "emu." NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
+                       TEST_FILTER "*Cuda*-${_emu_long}"
                        PROPERTIES TIMEOUT 900 LABELS emulated)
+  gtest_discover_tests(gridsph_tests_emu TEST_PREFIX "emu." NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
+                       TEST_FILTER "${_emu_long}"
+                       PROPERTIES TIMEOUT 900 LABELS emulated ENVIRONMENT GRIDSPH_EMU_PROTECT=0)
 endif()
 
 # Python tests (tests/**/test_*.py) run with Debian's python3, which has python3-vtk9 and

@@ -274,22 +274,22 @@ void check_geometry(const TomlContext& ctx, const toml::table& root, const CaseC
     if (!box_inside(c.walls[i], c.domain, c.dim))
       walls[i].fail("max", "wall box lies outside the domain " + vec_text(c.domain.min, c.dim) + " .. " +
                                vec_text(c.domain.max, c.dim));
-  // The search grid: 32-bit cell indices (the lost bin ncells included), and its tables in memory.
-  double per_axis[3] = {1, 1, 1};
-  const double cells = search_cell_count(c, per_axis);
+  const double cells = search_cell_count(c);
+  double n = estimate_particle_count(c);
+  double need = n * kBytesPerParticle + cells * 16.0, avail = available_memory_bytes();
+  if (need > avail) {
+    View r(ctx, section(root, "resolution"), "resolution");
+    r.fail("dx", fmt::format("the case needs about {:.3g} particles and {:.3g} search cells, {:.3g} GB at ~{} "
+                             "bytes a particle, but only {:.3g} GB of memory is available; use a larger dx",
+                             n, cells, need * 1e-9, kBytesPerParticle, avail * 1e-9));
+  }
+  // The search grid: 32-bit cell indices (the lost bin ncells included).
   if (cells > double(std::numeric_limits<int32_t>::max() - 2)) {
     View d(ctx, section(root, "domain"), "domain");
     d.fail("max", fmt::format("the domain needs {:.3g} search cells of 2h (at most 2^31 - 2): use a smaller "
                               "domain or a larger dx", cells));
   }
-  double n = estimate_particle_count(c);
-  double need = n * kBytesPerParticle + cells * 16.0, avail = available_memory_bytes();
-  if (need > avail) {
-    View r(ctx, section(root, "resolution"), "resolution");
-    r.fail("dx", fmt::format("the case needs about {:.3g} particles, {:.3g} GB at ~{} bytes each, but only "
-                             "{:.3g} GB of memory is available; use a larger dx",
-                             n, need * 1e-9, kBytesPerParticle, avail * 1e-9));
-  }
+
 }
 
 CaseConfig validate(const toml::table& root, const TomlContext& ctx) {

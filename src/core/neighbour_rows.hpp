@@ -33,11 +33,11 @@ GRIDSPH_HD bool row_at(const GridFrame<D>& g, const Vec<D, int32_t>& c, int k, c
     off[d] = (rem % 3) - 1;
     rem /= 3;
     cc[d] = c[d] + off[d];
-    ok = ok && cc[d] >= 0 && cc[d] < g.n[d];
+    ok = ok && cc[d] >= g.first(d) && cc[d] <= g.last(d);
   }
   if (!ok) return false;
-  const int32_t x0 = gmax(c[0] - 1, 0);
-  const int32_t x1 = gmin(c[0] + 1, g.n[0] - 1);
+  const int32_t x0 = gmax(c[0] - 1, g.first(0));
+  const int32_t x1 = gmin(c[0] + 1, g.last(0));
   cc[0] = x0;
   const int32_t lb = g.linear(cc);
   b = start[lb];

@@ -62,7 +62,7 @@ inline CellRows<D> cell_rows(const GridFrame<D>& g, const Vec<D, int32_t>& c, co
   CellRows<D> r;
   r.wall.count = 0;
   if (wall_start) r.wall = candidate_rows<D>(g, c, wall_start);
-  const int32_t x1 = gmin(c[0] + 1, g.n[0] - 1);
+  const int32_t x1 = gmin(c[0] + 1, g.last(0));
   const int32_t own = g.linear(c);
   if (D == 1) {
     r.own_end = start[own + 1];

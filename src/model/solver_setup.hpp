@@ -14,7 +14,8 @@ struct SolverSetup {
   PhysicsParams physics;
   double grid_origin[3] = {0, 0, 0};  // lower corner of the domain, absolute [m]
   double cell_size = 0;               // 2h (1 + kCellMargin) [m]
-  int ncell[3] = {1, 1, 1};           // cells per axis covering the domain
+  int ncell[3] = {1, 1, 1};           // cells per axis held by this process (the whole domain: one process)
+  int cell_lo[3] = {0, 0, 0};         // global index of its first cell per axis (0: one process)
   std::vector<double> fluid_pos;      // dim values per fluid particle [m]
   std::vector<double> fluid_vel;      // dim values per fluid particle [m/s]; empty: at rest
   std::vector<double> boundary_pos;   // dim values per boundary particle [m]

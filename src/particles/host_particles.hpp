@@ -28,6 +28,7 @@ GridFrame<D> make_frame(const SolverSetup& s) {
   for (int d = 0; d < D; ++d) {
     g.origin[d] = s.grid_origin[d];
     g.n[d] = s.ncell[d];
+    g.lo[d] = s.cell_lo[d];
   }
   g.cell_size = s.cell_size;
   g.inv_cell_size = 1.0 / s.cell_size;

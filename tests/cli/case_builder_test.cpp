@@ -168,7 +168,7 @@ TEST(CaseBuilder, DerivedConstants) {
   CaseSummary sum = summarize(c, s, 100);
   EXPECT_EQ(sum.n_fluid, 12u);
   EXPECT_DOUBLE_EQ(sum.memory_bytes, 30 * 100.0);
-  EXPECT_DOUBLE_EQ(sum.dt_estimate, 0.2 * h / s.physics.c0);
+  EXPECT_DOUBLE_EQ(sum.dt_estimate, 0.2 * h / (s.physics.c0 * (1 + 0.6 * s.physics.alpha)));
 }
 
 TEST(CaseBuilder, NoGravityNeedsC0) {
