@@ -51,6 +51,18 @@ struct GridFrame {
   GRIDSPH_HD int32_t last(int d) const { return lo[d] + n[d] - 1; }
 };
 
+// A box of cells, lo .. hi inclusive per axis, global indices: the block a process owns.
+template <int D>
+struct CellBox {
+  int lo[D];
+  int hi[D];
+  GRIDSPH_HD bool contains(const Vec<D, int32_t>& c) const {
+    for (int d = 0; d < D; ++d)
+      if (c[d] < lo[d] || c[d] > hi[d]) return false;
+    return true;
+  }
+};
+
 // Relative enlargement of the search cell over 2h (see above).
 constexpr double kCellMargin = 1.0 / (1 << 20);
 

@@ -20,20 +20,24 @@ enum FieldFlag : unsigned {
   kSaved = 2u,      // part of the exact state in a checkpoint
   kSnapshot = 4u,   // read for frames and gauges
   kCellRelative = 8u,  // stored only by cell-relative policies (P::cell_relative); absent otherwise
-  kHalo = 16u,      // sent with a ghost particle to a neighbouring rank (what the passes read of it)
+  kHalo = 16u,      // sent when a ghost is made for a neighbouring process: what the density pass
+                    // reads of it (position) and what orders it (id)
+  kRefresh = 32u,   // sent again after the density pass: what the force pass reads of a neighbour
+                    // that the density pass changed (density; velocity, after the first half kick)
 };
 
 // Moving fluid particles.
 #define GRIDSPH_FLUID_FIELDS(X)                                                    \
   X(x, Coord, true, kPermuted | kSaved | kSnapshot | kHalo)                        \
   X(cell, int32_t, true, kPermuted | kSaved | kSnapshot | kCellRelative | kHalo)   \
-  X(v, Vel, true, kPermuted | kSaved | kSnapshot | kHalo)                          \
+  X(v, Vel, true, kPermuted | kSaved | kSnapshot | kRefresh)                       \
   X(a, Real, true, kPermuted | kSaved)                                             \
-  X(rho, Real, false, kSaved | kSnapshot)                                          \
+  X(rho, Real, false, kSaved | kSnapshot | kRefresh)                               \
   X(p, Real, false, kSaved | kSnapshot)                                            \
   X(dtc, Real, false, kSaved)                                                      \
   X(lin, int32_t, false, kPermuted | kSaved)                                       \
-  X(id, uint32_t, false, kPermuted | kSaved | kSnapshot | kHalo)
+  X(id, uint32_t, false, kPermuted | kSaved | kSnapshot | kHalo)                   \
+  X(ghost, uint8_t, false, kPermuted | kSnapshot)
 
 // Fixed boundary particles (sorted by cell once).
 #define GRIDSPH_BOUNDARY_FIELDS(X)                                   \

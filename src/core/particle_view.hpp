@@ -17,6 +17,7 @@ namespace gridsph {
 //   rho   summation density;  p  pressure
 //   dtc   per-particle time-step bound of the last force evaluation
 //   lin   linear search cell;  id  stable particle id (input order)
+//   ghost 1 for a copy of a particle another process owns (a decomposed run's halo), else 0
 template <class P, int D>
 struct FluidView {
   using Real = typename P::Real;

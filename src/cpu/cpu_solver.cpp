@@ -15,6 +15,7 @@
 #include "core/policy_list.hpp"
 #include "cpu/half_stencil.hpp"
 #include "model/precision_names.hpp"
+#include "particles/host_packing.hpp"
 #include "particles/solver_base.hpp"
 
 namespace gridsph {
@@ -65,6 +66,10 @@ class CpuSolver final : public SolverBase<P, D> {
     }
     hp_.f.swap_fields(shadow_, kPermuted);
     if (n < f.n) resize_fields(hp_.f, size_t(n));  // the removed particles' slots
+    if (this->exchange_) {  // where each particle went, for the exchange's selections (remap)
+      inv_perm_.assign(size_t(f.n), -1);
+      for (int k = 0; k < n; ++k) inv_perm_[size_t(perm[k])] = k;
+    }
     // p and dtc are recomputed from positions every step: no need to carry them along.
   }
 
@@ -99,7 +104,7 @@ class CpuSolver final : public SolverBase<P, D> {
       f.p[i] = p;
       pr[i] = pressure_term(rho, p);
       c[i] = k.eos.sound_speed(rho);
-      if (half_dt > 0) kick<P, D>(i, f, half_dt);
+      if (half_dt > 0 && !f.ghost[i]) kick<P, D>(i, f, half_dt);  // a ghost's velocity comes from its owner
       for (int d = 0; d < D; ++d) f.a[d][i] = a_prev[d][i] = Real(0);
       f.dtc[i] = mu_prev[i] = Real(0);
     }
@@ -136,6 +141,7 @@ class CpuSolver final : public SolverBase<P, D> {
         ok = ok && std::isfinite(double(r.a[d]));
       }
       f.dtc[i] = r.dt;
+      if (f.ghost[i]) continue;  // its owner counts it
       dt_min = std::min(dt_min, double(r.dt));
       bad += ok ? 0 : 1;
     }
@@ -147,7 +153,77 @@ class CpuSolver final : public SolverBase<P, D> {
     const int n = f.n;
     const GridFrame<D> g = g_;
 #pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int i = 0; i < n; ++i) kick_drift<P, D>(i, f, dt, g);
+    for (int i = 0; i < n; ++i)
+      if (!f.ghost[i]) kick_drift<P, D>(i, f, dt, g);  // ghosts are dropped before the next step
+  }
+
+  // ---- HaloStore: a decomposed run's exchange, on the live host arrays ------------------------
+  int32_t cell_on_axis(const FluidView<P, D>& f, int i, int axis) const {
+    return P::cell_of(P::template load<D>(f.x, f.cell, i), g_)[axis];
+  }
+  void drop_ghosts_and_lost() override {
+    const auto f = hp_.fluid_view();
+    std::vector<int32_t> keep, lost;
+    keep.reserve(size_t(f.n));
+    for (int i = 0; i < f.n; ++i) {
+      if (f.ghost[i]) continue;
+      (bin_of<P, D>(f, i, g_, this->rho_min_, this->rho_max_, ncells_) == ncells_ ? lost : keep).push_back(i);
+    }
+    if (!lost.empty()) this->record_lost(lost.data(), lost.size());
+    if (keep.size() != size_t(f.n)) compact_host(hp_.f, keep);
+  }
+  void take_outside(int axis, int lo, int hi, PackedParticles& below, PackedParticles& above) override {
+    const auto f = hp_.fluid_view();
+    std::vector<int32_t> keep, lower, upper;
+    keep.reserve(size_t(f.n));
+    for (int i = 0; i < f.n; ++i) {
+      const int32_t c = cell_on_axis(f, i, axis);
+      (c < lo ? lower : c > hi ? upper : keep).push_back(i);
+    }
+    pack_host(hp_.f, lower.data(), lower.size(), kSaved, below);
+    pack_host(hp_.f, upper.data(), upper.size(), kSaved, above);
+    if (keep.size() != size_t(f.n)) compact_host(hp_.f, keep);
+  }
+  void append(const PackedParticles& in, bool ghost, ParticleSelection* slots) override {
+    const size_t n0 = hp_.nf();
+    resize_fields(hp_.f, n0 + in.count);
+    std::vector<int32_t> idx(in.count);
+    const auto f = hp_.fluid_view();
+    for (size_t k = 0; k < in.count; ++k) {
+      idx[k] = int32_t(n0 + k);
+      f.rho[n0 + k] = Real(this->rho0_);  // what the message does not carry: recomputed this step
+    }
+    unpack_host(hp_.f, idx.data(), in);
+    for (size_t k = 0; k < in.count; ++k) f.ghost[n0 + k] = ghost ? 1 : 0;
+    if (slots) slots->index = std::move(idx);
+  }
+  void pack_layer(int axis, int layer, unsigned flags, PackedParticles& out, ParticleSelection& sel) override {
+    const auto f = hp_.fluid_view();
+    sel.index.clear();
+    for (int i = 0; i < f.n; ++i)
+      if (cell_on_axis(f, i, axis) == layer) sel.index.push_back(i);
+    pack_host(hp_.f, sel.index.data(), sel.index.size(), flags, out);
+  }
+  void pack(const ParticleSelection& sel, unsigned flags, PackedParticles& out) override {
+    pack_host(hp_.f, sel.index.data(), sel.index.size(), flags, out);
+  }
+  void unpack(const ParticleSelection& sel, const PackedParticles& in) override {
+    unpack_host(hp_.f, sel.index.data(), in);
+  }
+  void remap(ParticleSelection& sel) const override {
+    for (int32_t& i : sel.index) i = inv_perm_[size_t(i)];
+  }
+  // The force pass reads p / rho^2 and the sound speed of a neighbour: a ghost's follow from the
+  // density its owner computed, with the same expressions, so they are the owner's bits.
+  void ghosts_refreshed() override {
+    const auto f = hp_.fluid_view();
+    for (int i = 0; i < f.n; ++i) {
+      if (!f.ghost[i]) continue;
+      const Real rho = f.rho[i];
+      f.p[i] = k_.eos.pressure(rho);
+      pr_[size_t(i)] = pressure_term(rho, f.p[i]);
+      c_[size_t(i)] = k_.eos.sound_speed(rho);
+    }
   }
 
   void pull(unsigned) const override {}  // hp_ is the live storage
@@ -164,7 +240,7 @@ class CpuSolver final : public SolverBase<P, D> {
 
   int threads_ = 1;
   CellSorter sorter_;
-  std::vector<int32_t> fstart_, perm_;
+  std::vector<int32_t> fstart_, perm_, inv_perm_;
   typename HostParticles<P, D>::Fluid shadow_;  // the reorder gathers into it, then it swaps
   std::vector<Real> pr_, c_;  // p / rho^2 and sound speed of each fluid particle, this step
   // The from-previous-layer accumulators of the symmetric sums (half_stencil.hpp); the own-layer

@@ -83,7 +83,7 @@ __global__ void __launch_bounds__(kBlockPair)
 template <class P, int D>
 __global__ void kick_kernel(FluidView<P, D> f, double half_dt) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < f.n) kick<P, D>(i, f, half_dt);
+  if (i < f.n && !f.ghost[i]) kick<P, D>(i, f, half_dt);  // a ghost's velocity comes from its owner
 }
 
 template <class P, int D>
@@ -98,6 +98,10 @@ __global__ void __launch_bounds__(kBlockPair)
     f.a[d][i] = r.a[d];
     ok = ok && gisfinite(double(r.a[d]));
   }
+  if (f.ghost[i]) {  // its owner counts it: out of the minimum and the non-finite count
+    f.dtc[i] = typename P::Real(1e30);
+    return;
+  }
   f.dtc[i] = r.dt;
   if (!ok) atomicAdd(bad, 1);
 }
@@ -105,7 +109,7 @@ __global__ void __launch_bounds__(kBlockPair)
 template <class P, int D>
 __global__ void kick_drift_kernel(FluidView<P, D> f, double dt, GridFrame<D> g) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < f.n) kick_drift<P, D>(i, f, dt, g);
+  if (i < f.n && !f.ghost[i]) kick_drift<P, D>(i, f, dt, g);  // ghosts are dropped before the next step
 }
 
 }  // namespace

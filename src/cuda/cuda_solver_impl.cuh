@@ -17,6 +17,7 @@
 
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_reduce.cuh>
+#include <cub/device/device_select.cuh>
 
 #include <cstdint>
 #include <cstring>
@@ -30,6 +31,7 @@
 #include "cuda/cuda_kernels.cuh"
 #include "cuda/device_buffer.cuh"
 #include "cuda/event_clock.cuh"
+#include "cuda/halo_kernels.cuh"
 #include "cuda/launch.cuh"
 #include "particles/particle_arrays.hpp"
 #include "particles/solver_base.hpp"
@@ -55,6 +57,7 @@ void download(std::vector<T>& dst, const DeviceBuffer<T>& src, size_t count, cud
 // Page-locked host memory for the few values read back every step.
 struct PinnedFlags {
   int lost = 0;
+  int selected = 0;
   int bad = 0;
   double dt_min = 0;  // holds a Real (float or double), copied through raw bytes
 };
@@ -100,29 +103,18 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     id_bits_ = bits_for(hp_.n_fluid_initial > 0 ? hp_.n_fluid_initial - 1 : 0);
     key_bits_ = id_bits_ + bits_for(uint64_t(ncells_));
 
-    // Everything the steps use is allocated here, at the initial particle count: no allocation
-    // per step (removed particles shorten n_, not the arrays).
-    const size_t n = hp_.nf(), m = hp_.nb();
-    resize_fields(f_, n);
-    resize_fields(scratch_, n, kPermuted);
-    resize_fields(b_, m);
-    perm_.resize(n);
-    iota_.resize(n);
-    keys_.resize(n);
-    keys_sorted_.resize(n);
+    // Everything the steps use is allocated here, with room for the initial particles: no
+    // allocation per step (removed particles shorten n_, not the arrays; a process of a
+    // decomposed run that receives more than it had grows them, rarely).
+    resize_fields(b_, hp_.nb());
     fstart_.resize(size_t(ncells_) + 1);
     bstart_dev_.resize(size_t(ncells_) + 1);
-    flags_.resize(2);  // [0] outside, [1] bad
+    flags_.resize(2);  // [0] lost, [1] bad
     dt_min_.resize(1);
-    size_t sort_bytes = 0, min_bytes = 0;
-    GRIDSPH_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, sort_bytes, keys_.data(), keys_sorted_.data(),
-                                                       iota_.data(), perm_.data(), int(n), 0, key_bits_, stream));
-    GRIDSPH_CUDA_CHECK(cub::DeviceReduce::Min(nullptr, min_bytes, f_.dtc.data(), dt_min_.data(), int(n), stream));
-    temp_.resize(std::max<size_t>(std::max(sort_bytes, min_bytes), 1));
-
+    selected_.resize(1);
+    reserve(std::max<size_t>(hp_.nf(), 1));
     push();
     upload(bstart_dev_, bstart_, stream);
-    if (n > 0) launch("iota", iota_kernel, blocks_for(int64_t(n), kBlock), kBlock, stream, iota_.data(), int(n));
     GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
   }
 
@@ -139,6 +131,43 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     auto f = f_.view();
     f.n = n_;
     return f;
+  }
+
+  // Room for `want` fluid particles in every per-particle buffer, keeping the first n_ of f_.
+  void reserve(size_t want) {
+    if (want <= cap_) return;
+    const size_t cap = std::max(want, cap_ + cap_ / 2);
+    Fluid grown;
+    resize_fields(grown, cap);
+    Fluid::visit(
+        [this](auto, const auto& from, auto& to) {
+          if (n_ > 0)
+            GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(to.data(), from.data(), size_t(n_) * sizeof(*from.data()),
+                                               cudaMemcpyDeviceToDevice, stream));
+        },
+        f_, grown);
+    GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+    f_ = std::move(grown);
+    resize_fields(scratch_, cap);
+    for (auto* b : {&perm_, &iota_, &idx_a_, &idx_b_, &idx_c_, &inv_}) b->resize(cap);
+    for (auto* b : {&flag_a_, &flag_b_, &flag_c_}) b->resize(cap);
+    keys_.resize(cap);
+    keys_sorted_.resize(cap);
+    size_t sort_bytes = 0, min_bytes = 0, select_bytes = 0;
+    GRIDSPH_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, sort_bytes, keys_.data(), keys_sorted_.data(),
+                                                       iota_.data(), perm_.data(), int(cap), 0, key_bits_, stream));
+    GRIDSPH_CUDA_CHECK(cub::DeviceReduce::Min(nullptr, min_bytes, f_.dtc.data(), dt_min_.data(), int(cap), stream));
+    GRIDSPH_CUDA_CHECK(cub::DeviceSelect::Flagged(nullptr, select_bytes, iota_.data(), flag_a_.data(), idx_a_.data(),
+                                                  selected_.data(), int(cap), stream));
+    temp_.resize(std::max<size_t>({sort_bytes, min_bytes, select_bytes, 1}));
+    launch("iota", iota_kernel, blocks_for(int64_t(cap), kBlock), kBlock, stream, iota_.data(), int(cap));
+    cap_ = cap;
+  }
+
+  // The host copy's count follows the device's (its values are refreshed by pull()).
+  void set_count(int n) {
+    n_ = n;
+    resize_fields(hp_.f, size_t(n));
   }
 
   // Bin (the removed particles into the last bin), sort by (bin, id), record and drop the removed
@@ -163,15 +192,17 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       download(tail, perm_, size_t(n), stream);
       GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
       this->record_lost(tail.data() + keep, size_t(lost));
-      resize_fields(hp_.f, size_t(keep));  // the host copy's count follows (its values are stale)
     }
+    if (this->exchange_ && n > 0)  // where each particle goes, for the exchange's selections (remap)
+      launch("invert", invert_kernel, blocks_for(n, kBlock), kBlock, stream, static_cast<const int32_t*>(perm_.data()),
+             n, inv_.data());
     auto dst = scratch_.view();
     dst.n = keep;
     if (keep > 0)
       launch("gather", gather_kernel<P, D>, blocks_for(keep, kBlock), kBlock, stream, fluid(), dst,
              static_cast<const int32_t*>(perm_.data()));
     f_.swap_fields(scratch_, kPermuted);
-    n_ = keep;
+    set_count(keep);
     launch("cell_start", cell_start_kernel, blocks_for(int64_t(ncells_) + 1, kBlock), kBlock, stream,
            static_cast<const int32_t*>(f_.lin.data()), keep, ncells_, fstart_.data());
   }
@@ -225,6 +256,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
   }
   void push() override {
+    reserve(hp_.nf());
     n_ = int(hp_.nf());
     Fluid::visit([this](auto, const auto& host, auto& dev) { upload(dev, host, stream); }, hp_.f, f_);
     Boundary::visit([this](auto, const auto& host, auto& dev) { upload(dev, host, stream); }, hp_.b, b_);
@@ -232,17 +264,162 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   }
 
   double scratch_bytes() const override {
-    // The reorder scratch (a second copy of the permuted fields), the permutation, the sort's
-    // index input and sorted keys, and CUB's temporary.
-    const double per_fluid = Fluid::bytes_per_particle(kPermuted) + 4 + 4 + 4;
-    return per_fluid * double(hp_.nf()) + double(temp_.bytes());
+    // The room beyond n_ in the fields, the reorder scratch (a second copy of every field), the
+    // permutation, the sort's index input, its keys in and out, the halo store's flags, indices
+    // and inverse permutation, and CUB's temporary.
+    const double fields = Fluid::bytes_per_particle();
+    const double per_slot = fields + 4 * 6 + 8 * 2 + 3;
+    return fields * double(cap_ - size_t(n_)) + per_slot * double(cap_) + double(temp_.bytes()) +
+           double(packed_.bytes());
+  }
+
+  // ---- HaloStore: a decomposed run's exchange, selected and packed on the device -------------
+  // Indices of the particles whose flag is set, into `out`; returns how many (a synchronisation).
+  int select(const DeviceBuffer<uint8_t>& flag, int n, DeviceBuffer<int32_t>& out) const {
+    if (n == 0) return 0;
+    size_t bytes = temp_.size();
+    GRIDSPH_CUDA_CHECK(cub::DeviceSelect::Flagged(temp_.data(), bytes, iota_.data(), flag.data(), out.data(),
+                                                  selected_.data(), n, stream));
+    GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(&pinned->selected, selected_.data(), sizeof(int), cudaMemcpyDeviceToHost, stream));
+    GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+    return pinned->selected;
+  }
+  static size_t packed_bytes(size_t count, unsigned flags) {
+    double per = 0;
+    Fluid probe;
+    Fluid::visit(
+        [&per, flags](auto tag, auto& buf) {
+          if (tag.flags & flags) per += double(sizeof(typename std::decay_t<decltype(buf)>::value_type));
+        },
+        probe);
+    return count * size_t(per);
+  }
+  // out <- the fields of `flags` of the particles idx[0 .. count) (device indices).
+  void pack_device(const DeviceBuffer<int32_t>& idx, int count, unsigned flags, PackedParticles& out) {
+    out.flags = flags;
+    out.count = size_t(count);
+    const size_t bytes = packed_bytes(size_t(count), flags);
+    out.bytes.resize(bytes);
+    if (count == 0) return;
+    if (packed_.size() < bytes) packed_.resize(bytes + bytes / 2);
+    launch("pack", pack_kernel<P, D>, blocks_for(count, kBlock), kBlock, stream, fluid(),
+           static_cast<const int32_t*>(idx.data()), count, flags, packed_.data());
+    unsigned char* host = staging_.room(bytes);
+    GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(host, packed_.data(), bytes, cudaMemcpyDeviceToHost, stream));
+    GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+    std::memcpy(out.bytes.data(), host, bytes);
+  }
+  // The particles idx[0 .. in.count) <- in (device indices).
+  void unpack_device(const int32_t* idx, const PackedParticles& in) {
+    if (in.count == 0) return;
+    const size_t bytes = in.bytes.size();
+    if (packed_.size() < bytes) packed_.resize(bytes + bytes / 2);
+    unsigned char* host = staging_.room(bytes);
+    std::memcpy(host, in.bytes.data(), bytes);
+    GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(packed_.data(), host, bytes, cudaMemcpyHostToDevice, stream));
+    launch("unpack", unpack_kernel<P, D>, blocks_for(int64_t(in.count), kBlock), kBlock, stream, fluid(), idx,
+           int(in.count), in.flags, static_cast<const unsigned char*>(packed_.data()));
+    GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));  // the staging area is reused at once
+  }
+  // Keeps the particles idx[0 .. count) in that order (every field).
+  void compact(const DeviceBuffer<int32_t>& idx, int count) {
+    auto dst = scratch_.view();
+    dst.n = count;
+    if (count > 0)
+      launch("compact", gather_fields_kernel<P, D>, blocks_for(count, kBlock), kBlock, stream, fluid(), dst,
+             static_cast<const int32_t*>(idx.data()), count, ~0u);
+    f_.swap_fields(scratch_, 0);
+    set_count(count);
+  }
+  void upload_indices(const std::vector<int32_t>& idx, DeviceBuffer<int32_t>& to) const {
+    if (!idx.empty())
+      GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(to.data(), idx.data(), idx.size() * sizeof(int32_t), cudaMemcpyHostToDevice,
+                                         stream));
+  }
+
+  void drop_ghosts_and_lost() override {
+    const int n = n_;
+    if (n == 0) return;
+    launch("classify_drop", classify_drop_kernel<P, D>, blocks_for(n, kBlock), kBlock, stream, fluid(), g_,
+           this->rho_min_, this->rho_max_, int32_t(ncells_), flag_a_.data(), flag_b_.data());
+    const int lost = select(flag_b_, n, idx_b_);
+    if (lost > 0) {  // rare: record them from the host copy
+      pull(kSnapshot);
+      std::vector<int32_t> which;
+      download(which, idx_b_, size_t(lost), stream);
+      GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+      this->record_lost(which.data(), which.size());
+    }
+    const int kept = select(flag_a_, n, idx_a_);
+    if (kept != n) compact(idx_a_, kept);
+  }
+  void take_outside(int axis, int lo, int hi, PackedParticles& below, PackedParticles& above) override {
+    const int n = n_;
+    if (n > 0)
+      launch("classify_axis", classify_axis_kernel<P, D>, blocks_for(n, kBlock), kBlock, stream, fluid(), g_, axis, lo,
+             hi, flag_a_.data(), flag_b_.data(), flag_c_.data());
+    pack_device(idx_b_, select(flag_b_, n, idx_b_), kSaved, below);
+    pack_device(idx_c_, select(flag_c_, n, idx_c_), kSaved, above);
+    const int kept = select(flag_a_, n, idx_a_);
+    if (kept != n) compact(idx_a_, kept);
+  }
+  void append(const PackedParticles& in, bool ghost, ParticleSelection* slots) override {
+    const int n0 = n_, count = int(in.count);
+    reserve(size_t(n0 + count));
+    set_count(n0 + count);
+    if (count > 0) {
+      launch("append_init", append_init_kernel<P, D>, blocks_for(count, kBlock), kBlock, stream, fluid(), n0, count,
+             Real(this->rho0_), uint8_t(ghost ? 1 : 0));
+      unpack_device(iota_.data() + n0, in);  // iota_: 0, 1, 2, ...: the slots n0 .. n0 + count
+    }
+    if (slots) {
+      slots->index.resize(size_t(count));
+      for (int k = 0; k < count; ++k) slots->index[size_t(k)] = n0 + k;
+    }
+  }
+  void pack_layer(int axis, int layer, unsigned flags, PackedParticles& out, ParticleSelection& sel) override {
+    const int n = n_;
+    if (n > 0)
+      launch("layer", layer_kernel<P, D>, blocks_for(n, kBlock), kBlock, stream, fluid(), g_, axis, layer,
+             flag_a_.data());
+    const int count = select(flag_a_, n, idx_a_);
+    download(sel.index, idx_a_, size_t(count), stream);
+    pack_device(idx_a_, count, flags, out);  // synchronises, so sel.index is complete too
+  }
+  void pack(const ParticleSelection& sel, unsigned flags, PackedParticles& out) override {
+    upload_indices(sel.index, idx_a_);
+    pack_device(idx_a_, int(sel.index.size()), flags, out);
+  }
+  void unpack(const ParticleSelection& sel, const PackedParticles& in) override {
+    upload_indices(sel.index, idx_a_);
+    unpack_device(idx_a_.data(), in);
+  }
+  void remap(ParticleSelection& sel) const override {
+    const int count = int(sel.index.size());
+    if (count == 0) return;
+    upload_indices(sel.index, idx_c_);
+    launch("remap", remap_kernel, blocks_for(count, kBlock), kBlock, stream, static_cast<const int32_t*>(inv_.data()),
+           idx_c_.data(), count);
+    GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(sel.index.data(), idx_c_.data(), size_t(count) * sizeof(int32_t),
+                                       cudaMemcpyDeviceToHost, stream));
+    GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+  }
+  void ghosts_refreshed() override {
+    if (n_ > 0) launch("ghost_eos", ghost_eos_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(), k_);
   }
 
   int id_bits_ = 1, key_bits_ = 2;
-  int n_ = 0;  // fluid particles in the run (the arrays' first n_ entries)
+  int n_ = 0;       // fluid particles here (the arrays' first n_ entries)
+  size_t cap_ = 0;  // room in every per-particle buffer
   Fluid f_, scratch_;
   Boundary b_;
-  DeviceBuffer<int32_t> perm_, iota_, fstart_, bstart_dev_, flags_;
+  DeviceBuffer<int32_t> perm_, iota_, fstart_, bstart_dev_, flags_, selected_;
+  // The halo store's selections: flags, the indices they select, the sort's inverse.
+  DeviceBuffer<uint8_t> flag_a_, flag_b_, flag_c_;
+  mutable DeviceBuffer<int32_t> idx_a_, idx_b_, idx_c_;
+  DeviceBuffer<int32_t> inv_;
+  DeviceBuffer<unsigned char> packed_;  // particles in transit, on the device
+  PinnedBuffer staging_;                // ... and on their way to or from the host
   DeviceBuffer<uint64_t> keys_, keys_sorted_;
   DeviceBuffer<Real> dt_min_;
   DeviceBuffer<unsigned char> temp_;  // CUB temporary storage (sort and reduction)

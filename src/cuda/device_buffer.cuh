@@ -68,4 +68,31 @@ class DeviceBuffer {
   size_t n_ = 0;
 };
 
+// Page-locked host memory that grows on demand (contents are not kept): the staging area of the
+// particles a decomposed run sends and receives, so the copies to and from the device are DMA.
+class PinnedBuffer {
+ public:
+  PinnedBuffer() = default;
+  ~PinnedBuffer() {
+    if (p_) cudaFreeHost(p_);
+  }
+  PinnedBuffer(const PinnedBuffer&) = delete;
+  PinnedBuffer& operator=(const PinnedBuffer&) = delete;
+  unsigned char* room(size_t bytes) {
+    if (bytes > n_) {
+      if (p_) cudaFreeHost(p_);
+      p_ = nullptr;
+      n_ = 0;
+      const size_t want = bytes + bytes / 2;
+      GRIDSPH_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&p_), want));
+      n_ = want;
+    }
+    return p_;
+  }
+
+ private:
+  unsigned char* p_ = nullptr;
+  size_t n_ = 0;
+};
+
 }  // namespace gridsph::cuda_detail

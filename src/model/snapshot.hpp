@@ -13,13 +13,15 @@ struct Snapshot {
   long long step = 0;
   size_t n_fluid = 0;                 // fluid particles come first
   size_t n_boundary = 0;              // then boundary particles
+  size_t n_ghost = 0;                 // decomposed runs, when asked for: then ghost fluid particles
+                                      // (copies of other processes' particles near this one's block)
   std::vector<double> pos;            // 3 per particle [m]
   std::vector<double> vel;            // 3 per particle [m/s] (half-step velocity of the leapfrog)
   std::vector<double> rho;            // [kg/m^D]; boundary particles carry rho0
   std::vector<double> p;              // [Pa]; boundary particles carry 0
   std::vector<uint32_t> id;           // stable id: fluid 0..n_fluid-1 in input order, boundary after
   std::vector<uint8_t> type;          // 0 fluid, 1 boundary
-  size_t size() const { return n_fluid + n_boundary; }
+  size_t size() const { return n_fluid + n_boundary; }  // the particles this process owns
 };
 
 }  // namespace gridsph

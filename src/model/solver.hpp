@@ -14,6 +14,8 @@
 
 namespace gridsph {
 
+class ParticleExchange;  // particles/particle_exchange.hpp
+
 // Wall-clock seconds spent in each phase since construction (or the last reset).
 struct PhaseTimes {
   double search = 0;     // cell binning, sort and reorder
@@ -59,11 +61,18 @@ class Solver {
   // Particles in double, absolute coordinates, fluid first then boundary, each set ordered by id
   // (removed particles are missing, so ids can have gaps).
   virtual void snapshot(Snapshot& out) const = 0;
+  // The same with this process's ghost fluid particles after them (Snapshot::n_ghost): what a
+  // measurement needs to see every neighbour of its own particles in a decomposed run.
+  virtual void snapshot_with_ghosts(Snapshot& out) const = 0;
 
   // Exact state (every stored array in its own type and the current particle order), so that a
   // restored solver continues bit for bit.
   virtual void save_state(std::ostream& out) const = 0;
   virtual void load_state(std::istream& in) = 0;
+
+  // Decomposed runs: the exchange that brings this process its neighbours' particles
+  // (particles/particle_exchange.hpp); a solver without one is a whole run.
+  virtual void attach_exchange(ParticleExchange* exchange) = 0;
 
   virtual PhaseTimes times() const = 0;
   virtual void reset_times() = 0;

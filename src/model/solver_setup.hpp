@@ -16,10 +16,17 @@ struct SolverSetup {
   double cell_size = 0;               // 2h (1 + kCellMargin) [m]
   int ncell[3] = {1, 1, 1};           // cells per axis held by this process (the whole domain: one process)
   int cell_lo[3] = {0, 0, 0};         // global index of its first cell per axis (0: one process)
+  // The cells this process owns, lo .. hi inclusive per axis (global indices); the rest of its
+  // cells are the halo of ghost particles. Default (hi < lo): all of them.
+  int own_lo[3] = {0, 0, 0}, own_hi[3] = {-1, -1, -1};
   std::vector<double> fluid_pos;      // dim values per fluid particle [m]
   std::vector<double> fluid_vel;      // dim values per fluid particle [m/s]; empty: at rest
   std::vector<double> boundary_pos;   // dim values per boundary particle [m]
   int threads = 0;                    // OpenMP threads; 0: the runtime default
+  // Decomposed runs: each process's particles carry their global ids; fluid ids are below
+  // n_fluid_total, boundary ids from it on. Empty / 0: ids in order (fluid 0 .. n-1, boundary n ..).
+  std::vector<uint32_t> fluid_id, boundary_id;
+  size_t n_fluid_total = 0;
 
   size_t n_fluid() const { return fluid_pos.size() / size_t(dim); }
   size_t n_boundary() const { return boundary_pos.size() / size_t(dim); }

@@ -2,6 +2,7 @@
 // Host storage of one run's particles in a policy's own types: the CPU backend's live arrays and
 // every other backend's staging copy, so that the initial conversion, snapshots, checkpoints and
 // the boundary sort are written once, here. Laid out by the field list (particle_arrays.hpp).
+#include <algorithm>
 #include <cstdint>
 #include <istream>
 #include <ostream>
@@ -66,7 +67,7 @@ struct HostParticles {
   // ids in input order (fluid 0 .. n-1, boundary n .. n+m-1).
   void init(const SolverSetup& s, const GridFrame<D>& g) {
     const size_t n = s.n_fluid(), m = s.n_boundary();
-    n_fluid_initial = n;
+    n_fluid_initial = s.n_fluid_total > 0 ? s.n_fluid_total : n;
     resize_fields(f, n);
     resize_fields(b, m);
     const auto fv = fluid_view();
@@ -82,7 +83,8 @@ struct HostParticles {
       fv.p[i] = Real(0);
       fv.dtc[i] = Real(0);
       fv.lin[i] = 0;
-      fv.id[i] = uint32_t(i);
+      fv.id[i] = s.fluid_id.empty() ? uint32_t(i) : s.fluid_id[i];
+      fv.ghost[i] = 0;
     }
     const auto bv = boundary_view();
     for (size_t i = 0; i < m; ++i) {
@@ -90,30 +92,37 @@ struct HostParticles {
       for (int d = 0; d < D; ++d) xd[d] = s.boundary_pos[i * D + d];
       P::template store<D>(bv.x, bv.cell, int(i), P::template from_double<D>(xd, g));
       bv.lin[i] = 0;
-      bv.id[i] = uint32_t(n + i);
+      bv.id[i] = s.boundary_id.empty() ? uint32_t(n + i) : s.boundary_id[i];
     }
   }
 
-  // Fluid then boundary, each in id order (the fluid's ids may have gaps where particles were
-  // removed: a counting pass over the initial ids orders them).
-  void fill_snapshot(Snapshot& out, const GridFrame<D>& g, double rho0) const {
-    const size_t n = nf(), m = nb();
+  // The particles this process owns (all of them in a single process): fluid, then boundary
+  // (those in the owned cells), each in id order; with `ghosts`, the ghost fluid particles after
+  // them (Snapshot::n_ghost). Fluid ids may have gaps where particles were removed or live
+  // elsewhere: a counting pass over the ids orders them when they are dense, a sort otherwise.
+  void fill_snapshot(Snapshot& out, const GridFrame<D>& g, double rho0, const CellBox<D>& own,
+                     bool ghosts = false) const {
+    const auto fv = fluid_view();
+    const auto bv = boundary_view();
+    std::vector<int32_t> fluid, ghost, boundary;
+    for (int i = 0; i < fv.n; ++i) (fv.ghost[i] ? ghost : fluid).push_back(i);
+    for (int i = 0; i < bv.n; ++i)
+      if (own.contains(P::cell_of(P::template load<D>(bv.x, bv.cell, i), g))) boundary.push_back(i);
+    order_by_id(fluid, fv.id);
+    order_by_id(boundary, bv.id);
+    if (!ghosts) ghost.clear();
+    const size_t n = fluid.size(), m = boundary.size(), ng = ghost.size(), all = n + m + ng;
     out.dim = D;
     out.n_fluid = n;
     out.n_boundary = m;
-    out.pos.assign(3 * (n + m), 0.0);
-    out.vel.assign(3 * (n + m), 0.0);
-    out.rho.assign(n + m, rho0);
-    out.p.assign(n + m, 0.0);
-    out.id.resize(n + m);
-    out.type.assign(n + m, 0);
-    const auto fv = fluid_view();
-    std::vector<int32_t> at(n_fluid_initial, -1);
-    for (size_t i = 0; i < n; ++i) at[fv.id[i]] = int32_t(i);
-    size_t k = 0;
-    for (size_t id = 0; id < n_fluid_initial; ++id) {
-      const int32_t i = at[id];
-      if (i < 0) continue;
+    out.n_ghost = ng;
+    out.pos.assign(3 * all, 0.0);
+    out.vel.assign(3 * all, 0.0);
+    out.rho.assign(all, rho0);
+    out.p.assign(all, 0.0);
+    out.id.resize(all);
+    out.type.assign(all, 0);
+    auto put_fluid = [&](size_t k, int32_t i) {
       const auto xd = P::to_double(P::template load<D>(fv.x, fv.cell, i), g);
       for (int d = 0; d < D; ++d) {
         out.pos[3 * k + d] = xd[d];
@@ -121,16 +130,34 @@ struct HostParticles {
       }
       out.rho[k] = double(fv.rho[i]);
       out.p[k] = double(fv.p[i]);
-      out.id[k] = uint32_t(id);
-      ++k;
+      out.id[k] = fv.id[i];
+    };
+    for (size_t k = 0; k < n; ++k) put_fluid(k, fluid[k]);
+    for (size_t k = 0; k < m; ++k) {
+      const int32_t i = boundary[k];
+      const auto xd = P::to_double(P::template load<D>(bv.x, bv.cell, i), g);
+      for (int d = 0; d < D; ++d) out.pos[3 * (n + k) + d] = xd[d];
+      out.id[n + k] = bv.id[i];
+      out.type[n + k] = 1;
     }
-    const auto bv = boundary_view();
-    for (size_t i = 0; i < m; ++i) {
-      const size_t kb = n + (bv.id[i] - n_fluid_initial);
-      const auto xd = P::to_double(P::template load<D>(bv.x, bv.cell, int(i)), g);
-      for (int d = 0; d < D; ++d) out.pos[3 * kb + d] = xd[d];
-      out.id[kb] = bv.id[i];
-      out.type[kb] = 1;
+    for (size_t k = 0; k < ng; ++k) put_fluid(n + m + k, ghost[k]);
+  }
+
+  // Orders indices by their particle's id: a counting pass when the ids are dense (the usual
+  // single-process case), a sort when they are sparse (one process's share of a decomposed run).
+  void order_by_id(std::vector<int32_t>& idx, const uint32_t* id) const {
+    if (idx.empty()) return;
+    uint32_t lo = id[idx[0]], hi = lo;
+    for (int32_t i : idx) lo = std::min(lo, id[i]), hi = std::max(hi, id[i]);
+    const size_t span = size_t(hi - lo) + 1;
+    if (span <= 4 * idx.size()) {
+      std::vector<int32_t> at(span, -1);
+      for (int32_t i : idx) at[id[i] - lo] = i;
+      size_t k = 0;
+      for (int32_t i : at)
+        if (i >= 0) idx[k++] = i;
+    } else {
+      std::sort(idx.begin(), idx.end(), [id](int32_t a, int32_t b) { return id[a] < id[b]; });
     }
   }
 

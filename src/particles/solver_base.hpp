@@ -23,7 +23,9 @@
 #include "core/particle_bin.hpp"
 #include "core/precision.hpp"
 #include "model/solver.hpp"
+#include "particles/halo_store.hpp"
 #include "particles/host_particles.hpp"
+#include "particles/particle_exchange.hpp"
 #include "particles/phase_clock.hpp"
 
 namespace gridsph {
@@ -35,7 +37,7 @@ struct ForceSummary {
 };
 
 template <class P, int D>
-class SolverBase : public Solver {
+class SolverBase : public Solver, public HaloStore {
  public:
   using Real = typename P::Real;
   using Vel = typename P::Vel;
@@ -46,6 +48,7 @@ class SolverBase : public Solver {
         k_(Constants<Real, D>::make(s.physics)),
         rho0_(s.physics.rho0),
         ncells_(int(g_.cell_count())),
+        own_(owned_box(s)),
         clock_(std::move(clock)),
         rho_min_(Real(s.physics.rho_min)),
         rho_max_(s.physics.rho_max < double(std::numeric_limits<Real>::max()) ? Real(s.physics.rho_max)
@@ -59,18 +62,27 @@ class SolverBase : public Solver {
   size_t n_fluid() const final { return hp_.nf(); }
   size_t n_boundary() const final { return hp_.nb(); }
 
-  // NNPS, density (6), EOS (14), kick (1/2), momentum (7) and external forces.
+  // NNPS, density (6), EOS (14), kick (1/2), momentum (7) and external forces. In a decomposed
+  // run the exchange brings the neighbours' particles before the sort and refreshes them after
+  // the density pass; the time step and the non-finite count are reduced over all processes.
   double begin_step(double dt_prev) final {
     clock_->start();
+    if (exchange_) exchange_->exchange_particles(*this);
     sort();
+    if (exchange_) exchange_->after_sort(*this);
     clock_->mark(Phase::search);
     density(dt_prev);
+    if (exchange_) exchange_->refresh_ghosts(*this);
     clock_->mark(Phase::density);
-    const ForceSummary r = forces();
+    ForceSummary r = forces();
+    if (exchange_) exchange_->reduce(r);
     clock_->mark(Phase::forces);
     if (r.non_finite) report_non_finite();
     return double(k_.courant) * r.dt_min;
   }
+
+  // A decomposed run's exchange (src/mpi); null: a single process.
+  void attach_exchange(ParticleExchange* e) override { exchange_ = e; }
   // Kick (2/2) and drift.
   void end_step(double dt) final {
     clock_->start();
@@ -80,7 +92,11 @@ class SolverBase : public Solver {
 
   void snapshot(Snapshot& out) const final {
     pull(kSnapshot);
-    hp_.fill_snapshot(out, g_, rho0_);
+    hp_.fill_snapshot(out, g_, rho0_, own_);
+  }
+  void snapshot_with_ghosts(Snapshot& out) const final {
+    pull(kSnapshot);
+    hp_.fill_snapshot(out, g_, rho0_, own_, true);
   }
   void save_state(std::ostream& out) const final {
     pull(kSaved);
@@ -145,15 +161,28 @@ class SolverBase : public Solver {
     throw SolverError("non-finite value in the force evaluation");
   }
 
+  // The cells this process owns (all it holds in a single process).
+  static CellBox<D> owned_box(const SolverSetup& s) {
+    CellBox<D> b;
+    for (int d = 0; d < D; ++d) {
+      const bool all = s.own_hi[d] < s.own_lo[d];
+      b.lo[d] = all ? s.cell_lo[d] : s.own_lo[d];
+      b.hi[d] = all ? s.cell_lo[d] + s.ncell[d] - 1 : s.own_hi[d];
+    }
+    return b;
+  }
+
   GridFrame<D> g_;
   Constants<Real, D> k_;
   double rho0_;
   int ncells_;
+  CellBox<D> own_;
   mutable HostParticles<P, D> hp_;
   std::vector<int32_t> bstart_;  // boundary cell table (ncells_ + 1)
   std::unique_ptr<PhaseClock> clock_;
   Real rho_min_, rho_max_;        // the density range of a fluid particle (physics.rho_min/max)
   std::vector<LostParticle> lost_;  // removed since the last take_lost()
+  ParticleExchange* exchange_ = nullptr;
 };
 
 }  // namespace gridsph

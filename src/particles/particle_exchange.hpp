@@ -1,0 +1,25 @@
+#pragma once
+// The exchange of a decomposed run as the solver sees it: three calls per step, made by
+// SolverBase at the points of Fig. 1 where a process needs its neighbours' particles. A single
+// process has none (SolverBase then calls nothing). Implemented by src/mpi.
+#include "particles/halo_store.hpp"
+
+namespace gridsph {
+
+struct ForceSummary;
+
+class ParticleExchange {
+ public:
+  virtual ~ParticleExchange() = default;
+  // Before the sort: particles that left this process's block go to their new owners; the
+  // ghosts of the last step are dropped and this step's arrive (positions and ids).
+  virtual void exchange_particles(HaloStore& s) = 0;
+  // After the sort: the selections of exchange_particles follow the particles.
+  virtual void after_sort(HaloStore& s) = 0;
+  // After the density pass and the first half kick: the ghosts' density and velocity.
+  virtual void refresh_ghosts(HaloStore& s) = 0;
+  // The step's smallest time-step bound and non-finite count over all processes.
+  virtual void reduce(ForceSummary& s) = 0;
+};
+
+}  // namespace gridsph
