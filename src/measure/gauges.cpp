@@ -82,22 +82,22 @@ class CellHash {
   std::vector<uint32_t> start_, items_;
 };
 
+// The Shepard sums of a probe over the hashed fluid particles j < n_own within 2h (ghosts,
+// hashed for the neighbour counts, belong to their owners' sums).
 template <int D>
-double probe_pressure(const CellHash& grid, const Snapshot& s, const double* q, double h) {
+void probe_sums(const CellHash& grid, const Snapshot& s, const std::vector<size_t>& at, size_t n_own, const double* q,
+                double h, double& num, double& den, double& any) {
   const auto k = CubicSpline<D, double>::make(h);
-  double num = 0, den = 0;
-  bool any = false;
   grid.for_each_near(q, [&](uint32_t j, double r2) {
-    if (!(r2 < k.support2)) return true;
-    any = true;
+    if (j >= n_own || !(r2 < k.support2)) return true;
+    any = 1;
     // V_j = m / rho_j; the common mass cancels in the ratio, so it is left out (and an unset
     // mass cannot turn the probe into NaN).
-    const double vw = k.w(r2) / s.rho[j];
-    num += vw * s.p[j];
+    const double vw = k.w(r2) / s.rho[at[j]];
+    num += vw * s.p[at[j]];
     den += vw;
     return true;
   });
-  return any && den > 0 ? num / den : kNaN;
 }
 
 }  // namespace
@@ -122,25 +122,43 @@ std::vector<std::string> gauge_columns(const GaugeSpec& spec, int dim) {
   return c;
 }
 
-std::vector<double> measure_gauges(const Snapshot& s, const GaugeSpec& spec, const GaugeContext& ctx) {
+// Layout of a partial: x_front, any_front, top, any_column, ekin, com x, y, z, n, then per probe
+// num, den, any.
+namespace {
+constexpr size_t kFixed = 9;
+}
+
+std::vector<RunGroup::Op> gauge_partial_ops(const GaugeSpec& spec) {
+  using Op = RunGroup::Op;
+  std::vector<Op> ops = {Op::max, Op::max, Op::max, Op::max, Op::sum, Op::sum, Op::sum, Op::sum, Op::sum};
+  for (size_t k = 0; k < spec.probes.size(); ++k) ops.insert(ops.end(), {Op::sum, Op::sum, Op::max});
+  return ops;
+}
+
+std::vector<double> gauge_partial(const Snapshot& s, const GaugeSpec& spec, const GaugeContext& ctx) {
   const int dim = ctx.dim;
   if (dim < 1 || dim > 3) throw std::invalid_argument("measure_gauges: dim must be 1, 2 or 3");
   if (!(ctx.h > 0)) throw std::invalid_argument("measure_gauges: h must be > 0");
-  const size_t nf = s.n_fluid;
-  if (s.pos.size() < 3 * nf || s.vel.size() < 3 * nf || s.rho.size() < nf || s.p.size() < nf)
-    throw std::invalid_argument("measure_gauges: snapshot arrays shorter than n_fluid");
+  const size_t nf = s.n_fluid, ng = s.n_ghost, first_ghost = s.n_fluid + s.n_boundary;
+  if (s.pos.size() < 3 * (first_ghost + ng) || s.vel.size() < 3 * nf || s.rho.size() < first_ghost + ng ||
+      s.p.size() < first_ghost + ng)
+    throw std::invalid_argument("measure_gauges: snapshot arrays shorter than its particle counts");
   const int up = dim - 1;  // vertical axis
 
-  // Case-frame fluid positions; unused axes stay exactly 0.
-  std::vector<double> x(3 * nf, 0.0);
-  for (size_t i = 0; i < nf; ++i)
-    for (int d = 0; d < dim; ++d) x[3 * i + d] = s.pos[3 * i + d] - ctx.origin[d];
+  // Case-frame fluid positions, own particles first, then the ghosts; unused axes stay 0.
+  const size_t n = nf + ng;
+  std::vector<size_t> at(n);
+  for (size_t i = 0; i < nf; ++i) at[i] = i;
+  for (size_t i = 0; i < ng; ++i) at[nf + i] = first_ghost + i;
+  std::vector<double> x(3 * n, 0.0);
+  for (size_t i = 0; i < n; ++i)
+    for (int d = 0; d < dim; ++d) x[3 * i + d] = s.pos[3 * at[i] + d] - ctx.origin[d];
 
   const double support2 = 4 * ctx.h * ctx.h;
-  const CellHash grid(x, nf, dim, 2 * ctx.h);
+  const CellHash grid(x, n, dim, 2 * ctx.h);
 
-  // Non-stray: at least front_min_neighbours fluid neighbours within 2h (self excluded). Only
-  // the threshold matters, so each search stops as soon as it is reached.
+  // Non-stray: at least front_min_neighbours fluid neighbours within 2h (self excluded), ghosts
+  // counted. Only the threshold matters, so each search stops as soon as it is reached.
   const double need = std::ceil(spec.front_min_neighbours);
   std::vector<uint8_t> non_stray(nf, 0);
 #pragma omp parallel for schedule(dynamic, 4096)
@@ -154,7 +172,6 @@ std::vector<double> measure_gauges(const Snapshot& s, const GaugeSpec& spec, con
     non_stray[i] = c >= need;
   }
 
-  const double a = spec.a;
   const double band = spec.column_band > 0 ? spec.column_band : 2 * ctx.dx;
   double x_front = -std::numeric_limits<double>::infinity();
   double top = -std::numeric_limits<double>::infinity();
@@ -173,30 +190,47 @@ std::vector<double> measure_gauges(const Snapshot& s, const GaugeSpec& spec, con
       any_column = true;
     }
   }
+  std::vector<double> part = {x_front, any_front ? 1.0 : 0.0, top, any_column ? 1.0 : 0.0, ekin,
+                              com[0], com[1], com[2], double(nf)};
+  for (const auto& pr : spec.probes) {
+    const double q[3] = {pr.position[0], dim > 1 ? pr.position[1] : 0.0, dim > 2 ? pr.position[2] : 0.0};
+    double num = 0, den = 0, any = 0;
+    if (dim == 1) probe_sums<1>(grid, s, at, nf, q, ctx.h, num, den, any);
+    if (dim == 2) probe_sums<2>(grid, s, at, nf, q, ctx.h, num, den, any);
+    if (dim == 3) probe_sums<3>(grid, s, at, nf, q, ctx.h, num, den, any);
+    part.insert(part.end(), {num, den, any});
+  }
+  return part;
+}
 
-  const double h_column = any_column ? top + 0.5 * ctx.dx : 0.0;
+std::vector<double> gauge_row(double t, const std::vector<double>& part, const GaugeSpec& spec,
+                              const GaugeContext& ctx) {
+  const int dim = ctx.dim;
+  const bool any_front = part[1] > 0, any_column = part[3] > 0;
+  const double a = spec.a;
+  const double h_column = any_column ? part[2] + 0.5 * ctx.dx : 0.0;
+  const double nf = part[8];
   std::vector<double> row;
-  row.push_back(s.t);
-  row.push_back(a > 0 && ctx.g > 0 ? s.t * std::sqrt(2 * ctx.g / a) : kNaN);
+  row.push_back(t);
+  row.push_back(a > 0 && ctx.g > 0 ? t * std::sqrt(2 * ctx.g / a) : kNaN);
   // The front is the water's edge: the particle centre plus half a spacing, so the initial
   // column reports Z = 1 exactly (as h_column reports 2a).
-  x_front += 0.5 * ctx.dx;
+  const double x_front = part[0] + 0.5 * ctx.dx;
   row.push_back(any_front ? x_front : kNaN);
   row.push_back(a > 0 && any_front ? x_front / a : kNaN);
   row.push_back(h_column);
   row.push_back(a > 0 ? h_column / (2 * a) : kNaN);
-  for (const auto& pr : spec.probes) {
-    const double q[3] = {pr.position[0], dim > 1 ? pr.position[1] : 0.0, dim > 2 ? pr.position[2] : 0.0};
-    double p = kNaN;
-    if (dim == 1) p = probe_pressure<1>(grid, s, q, ctx.h);
-    if (dim == 2) p = probe_pressure<2>(grid, s, q, ctx.h);
-    if (dim == 3) p = probe_pressure<3>(grid, s, q, ctx.h);
-    row.push_back(p);
+  for (size_t k = 0; k < spec.probes.size(); ++k) {
+    const double num = part[kFixed + 3 * k], den = part[kFixed + 3 * k + 1], any = part[kFixed + 3 * k + 2];
+    row.push_back(any > 0 && den > 0 ? num / den : kNaN);
   }
-  row.push_back(ekin);
+  row.push_back(part[4]);
   const int ncom = dim == 3 ? 3 : 2;
-  for (int d = 0; d < ncom; ++d) row.push_back(nf ? com[d] / double(nf) : kNaN);
+  for (int d = 0; d < ncom; ++d) row.push_back(nf > 0 ? part[5 + size_t(d)] / nf : kNaN);
   return row;
 }
 
+std::vector<double> measure_gauges(const Snapshot& s, const GaugeSpec& spec, const GaugeContext& ctx) {
+  return gauge_row(s.t, gauge_partial(s, spec, ctx), spec, ctx);
+}
 }  // namespace gridsph

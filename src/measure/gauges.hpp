@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "model/case_config.hpp"
+#include "model/run_group.hpp"
 #include "model/snapshot.hpp"
 #include "model/solver_setup.hpp"
 
@@ -51,7 +52,17 @@ GaugeContext make_gauge_context(const CaseConfig& cfg, const SolverSetup& setup)
 std::vector<std::string> gauge_columns(const GaugeSpec& spec, int dim);
 
 // One row matching gauge_columns(spec, ctx.dim). Throws std::invalid_argument if h <= 0,
-// ctx.dim is not 1, 2 or 3, or the snapshot's arrays are shorter than n_fluid.
+// ctx.dim is not 1, 2 or 3, or the snapshot's arrays are shorter than its counts.
 std::vector<double> measure_gauges(const Snapshot& s, const GaugeSpec& spec, const GaugeContext& ctx);
+
+// The same in two halves, for a decomposed run: what one process measures of its own fluid
+// particles (the snapshot's ghosts, after them, count as neighbours only), combined over the
+// processes with gauge_partial_ops (max of the front and the column top, sums of the energy,
+// the centre of mass and the probes' Shepard sums), then turned into the row. The maxima are
+// exact; the sums agree with a single process's to rounding.
+std::vector<double> gauge_partial(const Snapshot& s, const GaugeSpec& spec, const GaugeContext& ctx);
+std::vector<RunGroup::Op> gauge_partial_ops(const GaugeSpec& spec);
+std::vector<double> gauge_row(double t, const std::vector<double>& combined, const GaugeSpec& spec,
+                              const GaugeContext& ctx);
 
 }  // namespace gridsph
