@@ -226,6 +226,8 @@ class CpuSolver final : public SolverBase<P, D> {
     }
   }
 
+  void regridded() override {}  // the cell tables follow ncells_ at the next sort
+
   void pull(unsigned) const override {}  // hp_ is the live storage
   void push() override {}
 

@@ -95,27 +95,17 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   explicit CudaSolver(const SolverSetup& s)
       : CudaRuntime(), Base(s, std::make_unique<EventPhaseClock>(CudaRuntime::stream)) {
     // Sort keys (bin, id): the bins 0 .. ncells (ncells: removed) above the ids' bits.
-    auto bits_for = [](uint64_t max_value) {
-      int b = 1;
-      while (b < 63 && (uint64_t(1) << b) <= max_value) ++b;
-      return b;
-    };
     id_bits_ = bits_for(hp_.n_fluid_initial > 0 ? hp_.n_fluid_initial - 1 : 0);
     key_bits_ = id_bits_ + bits_for(uint64_t(ncells_));
 
     // Everything the steps use is allocated here, with room for the initial particles: no
     // allocation per step (removed particles shorten n_, not the arrays; a process of a
     // decomposed run that receives more than it had grows them, rarely).
-    resize_fields(b_, hp_.nb());
-    fstart_.resize(size_t(ncells_) + 1);
-    bstart_dev_.resize(size_t(ncells_) + 1);
     flags_.resize(2);  // [0] lost, [1] bad
     dt_min_.resize(1);
     selected_.resize(1);
     reserve(std::max<size_t>(hp_.nf(), 1));
     push();
-    upload(bstart_dev_, bstart_, stream);
-    GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
   }
 
   ~CudaSolver() override {
@@ -127,6 +117,12 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   std::string backend() const override { return "cuda"; }
 
  private:
+  static int bits_for(uint64_t max_value) {
+    int b = 1;
+    while (b < 63 && (uint64_t(1) << b) <= max_value) ++b;
+    return b;
+  }
+
   FluidView<P, D> fluid() const {
     auto f = f_.view();
     f.n = n_;
@@ -259,8 +255,24 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     reserve(hp_.nf());
     n_ = int(hp_.nf());
     Fluid::visit([this](auto, const auto& host, auto& dev) { upload(dev, host, stream); }, hp_.f, f_);
+    push_grid();
+  }
+  // The boundary particles and the cell tables (they change with a regrid).
+  void push_grid() {
+    resize_fields(b_, hp_.nb());
     Boundary::visit([this](auto, const auto& host, auto& dev) { upload(dev, host, stream); }, hp_.b, b_);
+    if (fstart_.size() != size_t(ncells_) + 1) fstart_.resize(size_t(ncells_) + 1);
+    if (bstart_dev_.size() != size_t(ncells_) + 1) bstart_dev_.resize(size_t(ncells_) + 1);
+    upload(bstart_dev_, bstart_, stream);
     GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+  }
+  void regridded() override {
+    key_bits_ = id_bits_ + bits_for(uint64_t(ncells_));
+    size_t sort_bytes = 0;
+    GRIDSPH_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, sort_bytes, keys_.data(), keys_sorted_.data(),
+                                                       iota_.data(), perm_.data(), int(cap_), 0, key_bits_, stream));
+    if (sort_bytes > temp_.size()) temp_.resize(sort_bytes);
+    push_grid();
   }
 
   double scratch_bytes() const override {

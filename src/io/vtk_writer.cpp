@@ -86,9 +86,9 @@ void write_block(AtomicFile& f, size_t n, F value_of) {
 }  // namespace
 
 void write_vtp(const std::string& path, const Snapshot& s) {
-  const size_t n = s.size();
-  if (s.pos.size() != 3 * n || s.vel.size() != 3 * n || s.rho.size() != n || s.p.size() != n ||
-      s.id.size() != n || s.type.size() != n)
+  const size_t n = s.size();  // this process's particles (a snapshot's ghosts, after them, are not written)
+  if (s.pos.size() < 3 * n || s.vel.size() < 3 * n || s.rho.size() < n || s.p.size() < n || s.id.size() < n ||
+      s.type.size() < n)
     throw std::runtime_error(fmt::format("write_vtp {}: snapshot arrays do not match {} particles", path, n));
 
   // Order of the blocks in the appended section; offsets are cumulative incl. 8-byte headers.
@@ -134,6 +134,23 @@ void write_vtp(const std::string& path, const Snapshot& s) {
   write_block<int64_t>(f, n, [](size_t i) { return int64_t(i + 1); });
   f.write("\n  </AppendedData>\n</VTKFile>\n");
   f.commit();
+}
+
+void write_pvtp(const std::string& path, const std::vector<std::string>& pieces) {
+  std::string xml = "<?xml version=\"1.0\"?>\n";
+  xml += "<VTKFile type=\"PPolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  xml += "  <PPolyData GhostLevel=\"0\">\n";
+  xml += "    <PPointData Scalars=\"density\" Vectors=\"velocity\">\n";
+  const ArrayDesc pd[] = {{"velocity", "Float64", 3, 0}, {"density", "Float64", 1, 0}, {"pressure", "Float64", 1, 0},
+                          {"type", "UInt8", 1, 0},       {"id", "UInt32", 1, 0},       {"speed", "Float64", 1, 0}};
+  for (const auto& a : pd)
+    xml += fmt::format("      <PDataArray type=\"{}\" Name=\"{}\"{}/>\n", a.type, a.name,
+                       a.comps > 1 ? fmt::format(" NumberOfComponents=\"{}\"", a.comps) : std::string());
+  xml += "    </PPointData>\n    <PPoints>\n      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n";
+  xml += "    </PPoints>\n";
+  for (const auto& p : pieces) xml += fmt::format("    <Piece Source=\"{}\"/>\n", xml_escape(p));
+  xml += "  </PPolyData>\n</VTKFile>\n";
+  write_file_atomic(path, xml);
 }
 
 // ---- PvdWriter ------------------------------------------------------------------------------

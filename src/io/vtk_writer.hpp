@@ -15,8 +15,13 @@
 
 namespace gridsph {
 
-// Throws std::runtime_error on I/O failure or an inconsistent Snapshot (array sizes).
+// Throws std::runtime_error on I/O failure or an inconsistent Snapshot (array sizes). Writes the
+// snapshot's own particles (Snapshot::size()), not its ghosts.
 void write_vtp(const std::string& path, const Snapshot& s);
+
+// A decomposed run's frame: the .pvtp (VTK's parallel PolyData) that lists each process's piece
+// (its own .vtp, named relative to the .pvtp's folder), with the arrays write_vtp writes.
+void write_pvtp(const std::string& path, const std::vector<std::string>& pieces);
 
 // The .pvd collection of a run. Frame names are stored as given and resolved by ParaView
 // relative to the .pvd's directory. write() rewrites the whole file each time (atomically),

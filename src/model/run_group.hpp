@@ -40,7 +40,7 @@ class RunGroup {
   // Called between steps: moves the blocks' planes when the work is out of balance.
   virtual void maybe_rebalance(Solver& solver, long long step) = 0;
   // For run.json: ranks, blocks, exchange statistics.
-  virtual nlohmann::json report() const = 0;
+  virtual nlohmann::json report() = 0;  // collective
 };
 
 // A run in one process.
@@ -56,7 +56,7 @@ class SingleProcess final : public RunGroup {
   SolverSetup local_setup(const SolverSetup& whole) override { return whole; }
   ParticleExchange* exchange() override { return nullptr; }
   void maybe_rebalance(Solver&, long long) override {}
-  nlohmann::json report() const override { return {{"ranks", 1}}; }
+  nlohmann::json report() override { return {{"ranks", 1}}; }
 };
 
 }  // namespace gridsph

@@ -73,6 +73,10 @@ class Solver {
   // Decomposed runs: the exchange that brings this process its neighbours' particles
   // (particles/particle_exchange.hpp); a solver without one is a whole run.
   virtual void attach_exchange(ParticleExchange* exchange) = 0;
+  // A decomposed run moved this process's block (dynamic load balancing): its new cells
+  // (cell_lo, ncell, own_lo/own_hi) and the boundary particles in them. Fluid particles stay;
+  // the next exchange sends those now outside to their owners.
+  virtual void regrid(const SolverSetup& local) = 0;
 
   virtual PhaseTimes times() const = 0;
   virtual void reset_times() = 0;

@@ -69,7 +69,7 @@ struct HostParticles {
     const size_t n = s.n_fluid(), m = s.n_boundary();
     n_fluid_initial = s.n_fluid_total > 0 ? s.n_fluid_total : n;
     resize_fields(f, n);
-    resize_fields(b, m);
+    (void)m;
     const auto fv = fluid_view();
     for (size_t i = 0; i < n; ++i) {
       Vec<D, double> xd;
@@ -86,6 +86,12 @@ struct HostParticles {
       fv.id[i] = s.fluid_id.empty() ? uint32_t(i) : s.fluid_id[i];
       fv.ghost[i] = 0;
     }
+    init_boundary(s, g);
+  }
+  // The boundary particles of the setup (a decomposed run's new block gets its share this way).
+  void init_boundary(const SolverSetup& s, const GridFrame<D>& g) {
+    const size_t n = s.n_fluid_total > 0 ? s.n_fluid_total : s.n_fluid(), m = s.n_boundary();
+    resize_fields(b, m);
     const auto bv = boundary_view();
     for (size_t i = 0; i < m; ++i) {
       Vec<D, double> xd;
@@ -206,35 +212,54 @@ struct HostParticles {
     b = std::move(sorted);
   }
 
-  // ---- exact state: every saved field of the list, each as a length and its raw values ---------
+  // ---- exact state: every saved field of the list, each as its length, its element size and its
+  // raw values (self-describing, so the states of the processes of a decomposed run can be merged
+  // into one, checkpoint_file.cpp) ----------------------------------------------------------
   template <class T>
-  static void put(std::ostream& o, const std::vector<T>& vec) {
-    const uint64_t n = vec.size();
+  static void put(std::ostream& o, const std::vector<T>& vec, const std::vector<int32_t>* keep) {
+    const uint64_t n = keep ? keep->size() : vec.size();
+    const uint32_t size = sizeof(T);
     o.write(reinterpret_cast<const char*>(&n), sizeof n);
-    o.write(reinterpret_cast<const char*>(vec.data()), std::streamsize(n * sizeof(T)));
+    o.write(reinterpret_cast<const char*>(&size), sizeof size);
+    if (!keep) {
+      o.write(reinterpret_cast<const char*>(vec.data()), std::streamsize(n * sizeof(T)));
+      return;
+    }
+    for (int32_t i : *keep) o.write(reinterpret_cast<const char*>(&vec[size_t(i)]), sizeof(T));
   }
   template <class T>
   static void get(std::istream& in, std::vector<T>& vec, const char* name) {
     uint64_t n = 0;
+    uint32_t size = 0;
     in.read(reinterpret_cast<char*>(&n), sizeof n);
+    in.read(reinterpret_cast<char*>(&size), sizeof size);
     if (!in || n > (uint64_t(1) << 34))
       throw std::runtime_error(fmt::format("checkpoint: corrupt length of the array '{}'", name));
+    if (size != sizeof(T))
+      throw std::runtime_error(fmt::format("checkpoint: the array '{}' holds {}-byte values where this precision "
+                                           "mode stores {}-byte ones", name, size, sizeof(T)));
     vec.resize(n);
     in.read(reinterpret_cast<char*>(vec.data()), std::streamsize(n * sizeof(T)));
     if (!in) throw std::runtime_error(fmt::format("checkpoint: truncated in the array '{}'", name));
   }
-  void save(std::ostream& o) const {
-    auto put_saved = [&o](auto tag, const auto& vec) {
-      if (tag.flags & kSaved) put(o, vec);
-    };
-    Fluid::visit(put_saved, f);
-    Boundary::visit(put_saved, b);
+  // Every saved field; keep_fluid / keep_boundary (when given) restrict them to those particles.
+  void save(std::ostream& o, const std::vector<int32_t>* keep_fluid = nullptr,
+            const std::vector<int32_t>* keep_boundary = nullptr) const {
+    Fluid::visit(
+        [&](auto tag, const auto& vec) {
+          if (tag.flags & kSaved) put(o, vec, keep_fluid);
+        },
+        f);
+    Boundary::visit(
+        [&](auto tag, const auto& vec) {
+          if (tag.flags & kSaved) put(o, vec, keep_boundary);
+        },
+        b);
   }
-  // Reads what save wrote. Every array of a set must have the same length; the boundary must be
-  // the case's, the fluid at most the case's (particles may have been removed), each fluid id
-  // below n_fluid_initial and present once.
+  // Reads what save wrote (of one process, or merged from several) in place of the particles:
+  // every array of a set the same length, each fluid id below n_fluid_initial and present once.
+  // The caller checks the counts against the case.
   void load(std::istream& in) {
-    const size_t m = nb();
     Fluid lf;
     Boundary lb;
     auto get_saved = [&in](auto tag, auto& vec) {
@@ -242,24 +267,24 @@ struct HostParticles {
     };
     Fluid::visit(get_saved, lf);
     Boundary::visit(get_saved, lb);
-    const size_t n = lf.id.size();
     size_t bad_n = 0;
     auto check = [&bad_n](size_t want) {
       return [&bad_n, want](auto tag, const auto& vec) {
         if ((tag.flags & kSaved) && vec.size() != want) ++bad_n;
       };
     };
+    const size_t n = lf.id.size(), m = lb.id.size();
     Fluid::visit(check(n), lf);
     Boundary::visit(check(m), lb);
     if (bad_n || n > n_fluid_initial)
       throw std::runtime_error(fmt::format(
-          "checkpoint: its arrays do not hold at most the case's {} fluid and exactly its {} boundary particles in "
-          "this precision mode ({} fluid, {} arrays of the wrong length)",
-          n_fluid_initial, m, n, bad_n));
+          "checkpoint: its arrays do not hold at most the case's {} fluid particles consistently in this "
+          "precision mode ({} fluid, {} arrays of the wrong length)", n_fluid_initial, n, bad_n));
     std::vector<char> seen(n_fluid_initial, 0);
     for (uint32_t id : lf.id)
       if (id >= n_fluid_initial || seen[id]++)
         throw std::runtime_error(fmt::format("checkpoint: fluid particle id {} is out of range or repeated", id));
+    resize_fields(lf, n);  // fields that are not saved (the ghost flag): fresh
     f = std::move(lf);
     b = std::move(lb);
   }

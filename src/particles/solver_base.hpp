@@ -24,6 +24,7 @@
 #include "core/precision.hpp"
 #include "model/solver.hpp"
 #include "particles/halo_store.hpp"
+#include "particles/host_packing.hpp"
 #include "particles/host_particles.hpp"
 #include "particles/particle_exchange.hpp"
 #include "particles/phase_clock.hpp"
@@ -49,6 +50,7 @@ class SolverBase : public Solver, public HaloStore {
         rho0_(s.physics.rho0),
         ncells_(int(g_.cell_count())),
         own_(owned_box(s)),
+        decomposed_(s.n_fluid_total > 0),
         clock_(std::move(clock)),
         rho_min_(Real(s.physics.rho_min)),
         rho_max_(s.physics.rho_max < double(std::numeric_limits<Real>::max()) ? Real(s.physics.rho_max)
@@ -98,13 +100,55 @@ class SolverBase : public Solver, public HaloStore {
     pull(kSnapshot);
     hp_.fill_snapshot(out, g_, rho0_, own_, true);
   }
+  // This process's own particles (in a decomposed run, the states of all processes are merged
+  // into one checkpoint by the run loop: checkpoint_file.cpp).
   void save_state(std::ostream& out) const final {
-    pull(kSaved);
-    hp_.save(out);
+    pull(kSaved | kSnapshot);
+    if (!decomposed()) {
+      hp_.save(out);
+      return;
+    }
+    std::vector<int32_t> fluid, boundary;
+    const auto fv = hp_.fluid_view();
+    const auto bv = hp_.boundary_view();
+    for (int i = 0; i < fv.n; ++i)
+      if (!fv.ghost[i]) fluid.push_back(i);
+    for (int i = 0; i < bv.n; ++i)
+      if (own_.contains(P::cell_of(P::template load<D>(bv.x, bv.cell, i), g_))) boundary.push_back(i);
+    hp_.save(out, &fluid, &boundary);
   }
+  // A saved state, of this process or merged from a decomposed run of any process count: a
+  // decomposed process keeps the fluid particles in its own cells and the boundary particles in
+  // the cells it holds. The boundary must be the case's (the same particles this process started
+  // with).
   void load_state(std::istream& in) final {
+    const size_t nb_case = hp_.nb();
     hp_.load(in);
+    if (decomposed()) {
+      std::vector<int32_t> fluid, boundary;
+      const auto fv = hp_.fluid_view();
+      const auto bv = hp_.boundary_view();
+      for (int i = 0; i < fv.n; ++i)
+        if (own_.contains(P::cell_of(P::template load<D>(fv.x, fv.cell, i), g_))) fluid.push_back(i);
+      for (int i = 0; i < bv.n; ++i)
+        if (g_.inside(P::cell_of(P::template load<D>(bv.x, bv.cell, i), g_))) boundary.push_back(i);
+      compact_host(hp_.f, fluid);
+      compact_host(hp_.b, boundary);
+    }
+    if (hp_.nb() != nb_case)
+      throw std::runtime_error(fmt::format("checkpoint: {} boundary particles where the case has {}", hp_.nb(), nb_case));
+    hp_.sort_boundary(g_, bstart_);
     push();
+  }
+
+  // A decomposed run moved this process's block: the new cells, the boundary particles in them.
+  void regrid(const SolverSetup& local) final {
+    g_ = make_frame<D>(local);
+    ncells_ = int(g_.cell_count());
+    own_ = owned_box(local);
+    hp_.init_boundary(local, g_);
+    hp_.sort_boundary(g_, bstart_);
+    regridded();
   }
 
   std::vector<LostParticle> take_lost() final { return std::exchange(lost_, {}); }
@@ -133,6 +177,11 @@ class SolverBase : public Solver, public HaloStore {
   virtual void push() = 0;
   // Bytes the backend holds beyond hp_'s layout (scratch, shadow copies, library temporaries).
   virtual double scratch_bytes() const = 0;
+  // After regrid: the cell tables and the boundary particles on the backend's side.
+  virtual void regridded() = 0;
+
+  // A process of a decomposed run: its cells are not all there is.
+  bool decomposed() const { return decomposed_; }
 
   // ---- removed particles and failure reports -------------------------------------------------
   // The fluid particles at these indices of hp_ (in the order before the reorder) are removed:
@@ -177,6 +226,7 @@ class SolverBase : public Solver, public HaloStore {
   double rho0_;
   int ncells_;
   CellBox<D> own_;
+  bool decomposed_;
   mutable HostParticles<P, D> hp_;
   std::vector<int32_t> bstart_;  // boundary cell table (ncells_ + 1)
   std::unique_ptr<PhaseClock> clock_;

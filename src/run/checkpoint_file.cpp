@@ -36,7 +36,48 @@ uint64_t fnv1a64(const void* data, size_t bytes) {
   return h;
 }
 
-void write_checkpoint(const std::string& path, const Solver& s, const LoopState& ls) {
+std::string merge_states(const std::vector<std::string>& states) {
+  if (states.size() == 1) return states[0];
+  struct Array {
+    uint32_t size = 0;
+    std::string bytes;
+  };
+  std::vector<Array> merged;
+  for (size_t r = 0; r < states.size(); ++r) {
+    const std::string& s = states[r];
+    size_t at = 0, k = 0;
+    while (at < s.size()) {
+      uint64_t n = 0;
+      uint32_t size = 0;
+      if (at + 12 > s.size()) throw std::runtime_error("merge_states: a state ends inside an array header");
+      std::memcpy(&n, s.data() + at, 8);
+      std::memcpy(&size, s.data() + at + 8, 4);
+      at += 12;
+      if (at + n * size > s.size()) throw std::runtime_error("merge_states: a state ends inside an array");
+      if (r == 0) merged.push_back({size, {}});
+      if (k >= merged.size() || merged[k].size != size)
+        throw std::runtime_error("merge_states: the processes' states have different layouts");
+      merged[k].bytes.append(s, at, n * size);
+      at += n * size;
+      ++k;
+    }
+    if (k != merged.size()) throw std::runtime_error("merge_states: the processes' states have different layouts");
+  }
+  std::string out;
+  for (const auto& a : merged) {
+    const uint64_t n = a.size ? a.bytes.size() / a.size : 0;
+    out.append(reinterpret_cast<const char*>(&n), 8);
+    out.append(reinterpret_cast<const char*>(&a.size), 4);
+    out += a.bytes;
+  }
+  return out;
+}
+
+void write_checkpoint(const std::string& path, const Solver& s, const LoopState& ls, RunGroup& group) {
+  std::ostringstream mine(std::ios::binary);
+  s.save_state(mine);
+  const std::vector<std::string> states = group.gather(mine.str());
+  if (!group.root()) return;
   std::ostringstream body(std::ios::binary);
   const std::string prec = s.precision();
   const uint32_t len = uint32_t(prec.size()), dim = uint32_t(s.dim());
@@ -48,7 +89,7 @@ void write_checkpoint(const std::string& path, const Solver& s, const LoopState&
     const int64_t w = v;
     body.write(reinterpret_cast<const char*>(&w), 8);
   }
-  s.save_state(body);
+  body << merge_states(states);
   const std::string payload = body.str();
   std::string head(kMagic, 8);
   put(head, kCheckpointFormat);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "model/run_group.hpp"
 #include "model/solver.hpp"
 
 namespace gridsph {
@@ -25,7 +26,13 @@ struct LoopState {
   long long lost = 0;      // fluid particles removed so far
 };
 
-void write_checkpoint(const std::string& path, const Solver& s, const LoopState& ls);
+// Every process's own particles, merged into one file by the root (any process count can resume
+// it: each keeps what lies in its cells).
+void write_checkpoint(const std::string& path, const Solver& s, const LoopState& ls, RunGroup& group);
+
+// The saved states of several processes (Solver::save_state of each) as one: each array the
+// concatenation of theirs, in rank order.
+std::string merge_states(const std::vector<std::string>& states);
 
 // Loads path into s and returns the loop state. Every defect is an InputError naming the file:
 // missing, not a checkpoint, another format version, truncated, corrupted (checksum), or

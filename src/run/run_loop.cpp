@@ -2,26 +2,31 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
+#include <optional>
 
 #include "case/case_reader.hpp"
+#include "case/input_error.hpp"
 #include "case/particle_builder.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
 #include "io/vtk_writer.hpp"
 #include "measure/gauges.hpp"
+#include "model/run_group.hpp"
+#include "model/run_observer.hpp"
 #include "model/solver.hpp"
 #include "run/checkpoint_file.hpp"
 #include "run/make_solver.hpp"
 #include "run/output_folder.hpp"
 #include "run/output_schedule.hpp"
 #include "run/progress.hpp"
-#include "model/run_observer.hpp"
 #include "run/run_report.hpp"
 
 namespace fs = std::filesystem;
@@ -41,24 +46,40 @@ extern "C" void on_signal(int sig) {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// The files a run writes while it goes: gauges.csv, the frames and frames.pvd. On a resumed run
-// they continue where the checkpoint left off (later rows and frames are dropped).
+// LostParticle records as bytes, to be gathered from the processes of a decomposed run.
+std::string to_bytes(const std::vector<LostParticle>& v) {
+  return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(LostParticle));
+}
+void append_from_bytes(const std::string& b, std::vector<LostParticle>& to) {
+  const size_t n = b.size() / sizeof(LostParticle);
+  const size_t at = to.size();
+  to.resize(at + n);
+  std::memcpy(to.data() + at, b.data(), n * sizeof(LostParticle));
+}
+
+// The files a run writes while it goes: gauges.csv, lost_particles.csv, the frames and
+// frames.pvd (the root writes them; in a decomposed run every process writes its piece of each
+// frame and the root the .pvtp that lists them). On a resumed run they continue where the
+// checkpoint left off (later rows and frames are dropped).
 class RunOutputs {
  public:
-  RunOutputs(const fs::path& dir, const CaseConfig& cfg, const SolverSetup& setup)
+  RunOutputs(const fs::path& dir, const CaseConfig& cfg, const SolverSetup& setup, RunGroup& group)
       : dir_(dir),
         cfg_(cfg),
+        group_(group),
         ctx_(make_gauge_context(cfg, setup)),
         columns_(gauge_columns(cfg.gauges, cfg.dim)),
         pvd_((dir / "frames.pvd").string()) {}
 
   void start_new() {
+    if (!group_.root()) return;
     gauges_.open((dir_ / "gauges.csv").string(), columns_);
     lost_.open((dir_ / "lost_particles.csv").string(), lost_columns());
   }
   // last_out: the last output time written; step: the checkpoint's step (the removals of that
   // step and later are recomputed).
   void continue_after(double last_out, long long step) {
+    if (!group_.root()) return;
     gauges_.open_append((dir_ / "gauges.csv").string(), columns_, last_out);
     lost_.open_append((dir_ / "lost_particles.csv").string(), lost_columns(), double(step) - 0.5);
     if (fs::exists(pvd_.path())) {
@@ -66,34 +87,56 @@ class RunOutputs {
       pvd_.truncate_after(last_out);
     }
   }
-  // A frame of the snapshot (already taken) under frames/<name>.
+  // A frame of the snapshot (already taken) as frames/<name>.vtp, or in a decomposed run as the
+  // pieces frames/<name>_p<rank>.vtp listed by frames/<name>.pvtp.
   void frame(const Snapshot& snap, const std::string& name) {
     const auto t0 = Clock::now();
-    write_vtp((dir_ / "frames" / name).string(), snap);
-    pvd_.add(snap.t, "frames/" + name);
-    pvd_.write();
+    if (group_.size() == 1) {
+      write_vtp((dir_ / "frames" / (name + ".vtp")).string(), snap);
+      pvd_.add(snap.t, "frames/" + name + ".vtp");
+      pvd_.write();
+    } else {
+      write_vtp((dir_ / "frames" / piece(name, group_.rank())).string(), snap);
+      group_.barrier();  // every piece is there before the index names it
+      if (group_.root()) {
+        std::vector<std::string> pieces;
+        for (int r = 0; r < group_.size(); ++r) pieces.push_back(piece(name, r));
+        write_pvtp((dir_ / "frames" / (name + ".pvtp")).string(), pieces);
+        pvd_.add(snap.t, "frames/" + name + ".pvtp");
+        pvd_.write();
+      }
+    }
     seconds_ += since(t0);
   }
+  // One row of gauges.csv: every process's partial (its own fluid, ghosts as neighbours)
+  // combined, written by the root.
   void gauges(const Snapshot& snap) {
     const auto t0 = Clock::now();
-    gauges_.row(measure_gauges(snap, cfg_.gauges, ctx_));
+    std::vector<double> part = gauge_partial(snap, cfg_.gauges, ctx_);
+    if (group_.size() > 1) part = group_.reduce(part, gauge_partial_ops(cfg_.gauges));
+    if (group_.root()) gauges_.row(gauge_row(snap.t, part, cfg_.gauges, ctx_));
     seconds_ += since(t0);
   }
   // lost_particles.csv: one row per removed particle (positions absolute, as in the frames;
-  // reason 1: left the domain, 2: density out of range).
+  // reason 1: left the domain, 2: density out of range), in id order within a step.
   static std::vector<std::string> lost_columns() {
     return {"step", "t", "id", "reason", "x", "y", "z", "vx", "vy", "vz", "rho"};
   }
-  void lost(long long step, double t, const LostParticle& p) {
-    lost_.row({double(step), t, double(p.id), double(p.reason), p.pos[0], p.pos[1], p.pos[2], p.vel[0], p.vel[1],
-               p.vel[2], p.rho});
+  void lost(long long step, double t, std::vector<LostParticle> all) {
+    std::sort(all.begin(), all.end(), [](const LostParticle& a, const LostParticle& b) { return a.id < b.id; });
+    for (const auto& p : all)
+      lost_.row({double(step), t, double(p.id), double(p.reason), p.pos[0], p.pos[1], p.pos[2], p.vel[0], p.vel[1],
+                 p.vel[2], p.rho});
   }
   double seconds() const { return seconds_; }
   void add_seconds(double s) { seconds_ += s; }
 
  private:
+  static std::string piece(const std::string& name, int rank) { return fmt::format("{}_p{:04d}.vtp", name, rank); }
+
   fs::path dir_;
   const CaseConfig& cfg_;
+  RunGroup& group_;
   GaugeContext ctx_;
   std::vector<std::string> columns_;
   CsvWriter gauges_, lost_;
@@ -101,19 +144,22 @@ class RunOutputs {
   double seconds_ = 0;
 };
 
-// The time loop of Fig. 1 from the state `ls` until t_end, an interruption or a failure.
+// The time loop of Fig. 1 from the state `ls` until t_end, an interruption or a failure. Every
+// process of a decomposed run runs it in step: the time step is reduced over them, and each
+// decision to stop is taken together.
 class TimeLoop {
  public:
   TimeLoop(const CaseConfig& cfg, const RunOptions& opt, Solver& solver, RunOutputs& out, LoopState& ls,
-           size_t n_fluid_initial)
+           size_t n_fluid_initial, RunGroup& group)
       : cfg_(cfg), opt_(opt), solver_(solver), out_(out), ls_(ls), sched_(cfg.time),
-        checkpoint_((fs::path(opt.out_dir) / "checkpoint.bin").string()), n_fluid_initial_(n_fluid_initial) {}
+        checkpoint_((fs::path(opt.out_dir) / "checkpoint.bin").string()), n_fluid_initial_(n_fluid_initial),
+        group_(group) {}
 
   RunResult run() {
     RunResult res;
     const long long step0 = ls_.step;
     double particle_steps = 0;
-    Progress progress(opt_.quiet, opt_.progress_tty && isatty(STDERR_FILENO), cfg_.time.t_end);
+    Progress progress(opt_.quiet || !group_.root(), opt_.progress_tty && isatty(STDERR_FILENO), cfg_.time.t_end);
     const double ci = cfg_.time.checkpoint_interval;
     double next_checkpoint = ci > 0 ? (std::floor(ls_.t / ci) + 1) * ci : 0;
     const auto t_loop = Clock::now();
@@ -130,13 +176,14 @@ class TimeLoop {
           interrupt(res, step0, t_loop);
           break;
         }
+        group_.maybe_rebalance(solver_, ls_.step);
         // NNPS, density, EOS, kick (1/2), momentum, external forces: the state at t_n.
         const double dt_stable = solver_.begin_step(ls_.dt_prev);
         account_lost();
         if (dt_first == 0) dt_first = dt_stable;
         bool output_now = false;
         if (ls_.next_out < sched_.count() && ls_.t == sched_.time(ls_.next_out)) {
-          output(sched_.is_frame(ls_.next_out), fmt::format("frame_{:06d}.vtp", ls_.next_out), true);
+          output(sched_.is_frame(ls_.next_out), fmt::format("frame_{:06d}", ls_.next_out), true);
           ++ls_.next_out;
           output_now = true;
         }
@@ -161,7 +208,7 @@ class TimeLoop {
         ++ls_.step;
         const double n_now = double(solver_.n_fluid() + solver_.n_boundary());
         particle_steps += n_now;
-        progress.update(ls_.t, ls_.step - step0, n_now, ls_.lost);
+        progress.update(ls_.t, ls_.step - step0, n_now * group_.size(), ls_.lost);
       }
       if (res.status == "completed") checkpoint();
     } catch (const SolverError& e) {
@@ -175,8 +222,9 @@ class TimeLoop {
     progress.finish();
     res.steps = ls_.step;
     res.t = ls_.t;
-    // Counted over all particles, fluid and boundary, as DualSPHysics counts them.
-    res.particle_steps_per_s = res.wall_loop_s > 0 ? particle_steps / res.wall_loop_s : 0;
+    // Counted over all particles, fluid and boundary, of every process, as DualSPHysics counts them.
+    const double all_particle_steps = double(group_.sum((long long)particle_steps));
+    res.particle_steps_per_s = res.wall_loop_s > 0 ? all_particle_steps / res.wall_loop_s : 0;
     return res;
   }
 
@@ -187,10 +235,12 @@ class TimeLoop {
     res.message = fmt::format("step {}, t = {:.9g} s: {}", ls_.step, ls_.t, why);
   }
 
+  // Stopping is decided together: any process interrupted (SIGINT/SIGTERM reach every rank of an
+  // mpirun), the step limit, or the live view.
   bool stop_requested(long long step0) {
-    if (g_interrupt.load() > 0) return true;
-    if (opt_.max_steps >= 0 && ls_.step - step0 >= opt_.max_steps) return true;
-    return opt_.observer && opt_.observer->stop_requested();
+    bool stop = g_interrupt.load() > 0 || (opt_.max_steps >= 0 && ls_.step - step0 >= opt_.max_steps) ||
+                (opt_.observer && opt_.observer->stop_requested());
+    return group_.any(stop);
   }
 
   // Interrupted: checkpoint the state as it is before begin_step (begin_step is a pure function
@@ -199,7 +249,8 @@ class TimeLoop {
   void interrupt(RunResult& res, long long step0, Clock::time_point t_loop) {
     checkpoint();
     solver_.begin_step(ls_.dt_prev);
-    output(true, fmt::format("last_step_{:08d}.vtp", ls_.step), false);
+    (void)solver_.take_lost();  // recomputed by the resumed run's first step
+    output(true, fmt::format("last_step_{:08d}", ls_.step), false);
     observe(true, true, step0, t_loop);
     res.status = "interrupted";
     res.exit_code = kExitInterrupted;
@@ -207,27 +258,35 @@ class TimeLoop {
                               ls_.t, opt_.out_dir);
   }
 
-  // The particles the solver removed in this begin_step go to lost_particles.csv; the run fails
+  // The particles the solvers removed in this begin_step go to lost_particles.csv; the run fails
   // once more than run.max_lost_fraction of the fluid is gone.
   void account_lost() {
-    const std::vector<LostParticle> lost = solver_.take_lost();
-    if (lost.empty()) return;
-    for (const auto& p : lost) out_.lost(ls_.step, ls_.t, p);
-    ls_.lost += (long long)lost.size();
+    const std::vector<LostParticle> mine = solver_.take_lost();
+    const long long count = group_.sum((long long)mine.size());
+    if (count == 0) return;
+    std::vector<LostParticle> all;
+    for (const auto& b : group_.gather(to_bytes(mine))) append_from_bytes(b, all);
+    if (group_.root()) out_.lost(ls_.step, ls_.t, all);
+    ls_.lost += count;
     const double frac = double(ls_.lost) / double(std::max<size_t>(n_fluid_initial_, 1));
     if (frac > cfg_.run.max_lost_fraction) {
-      const LostParticle& p = lost.back();
+      std::string last;
+      if (!all.empty()) {
+        const LostParticle& p = all.back();
+        last = fmt::format("; the last, particle {}, {} at ({:.6g}, {:.6g}, {:.6g})", p.id, lost_reason_text(p.reason),
+                           p.pos[0], p.pos[1], p.pos[2]);
+      }
       throw SolverError(fmt::format(
-          "{} of {} fluid particles ({:.3g} %) have been removed, more than run.max_lost_fraction = {} allows; the "
-          "last, particle {}, {} at ({:.6g}, {:.6g}, {:.6g}) (all in lost_particles.csv)",
-          ls_.lost, n_fluid_initial_, 100 * frac, cfg_.run.max_lost_fraction, p.id, lost_reason_text(p.reason),
-          p.pos[0], p.pos[1], p.pos[2]));
+          "{} of {} fluid particles ({:.3g} %) have been removed, more than run.max_lost_fraction = {} allows{} "
+          "(all in lost_particles.csv)",
+          ls_.lost, n_fluid_initial_, 100 * frac, cfg_.run.max_lost_fraction, last));
     }
   }
 
   void output(bool frame, const std::string& frame_name, bool gauges) {
     const auto t0 = Clock::now();
-    solver_.snapshot(snap_);
+    if (group_.size() > 1) solver_.snapshot_with_ghosts(snap_);  // the gauges' neighbours
+    else solver_.snapshot(snap_);
     snap_.t = ls_.t;
     snap_.step = ls_.step;
     out_.add_seconds(since(t0));
@@ -240,7 +299,7 @@ class TimeLoop {
 
   void checkpoint() {
     const auto t0 = Clock::now();
-    write_checkpoint(checkpoint_, solver_, ls_);
+    write_checkpoint(checkpoint_, solver_, ls_, group_);
     out_.add_seconds(since(t0));
   }
 
@@ -268,6 +327,7 @@ class TimeLoop {
   const OutputSchedule sched_;
   const std::string checkpoint_;
   const size_t n_fluid_initial_;
+  RunGroup& group_;
   Snapshot snap_, view_snap_;
 };
 
@@ -279,14 +339,34 @@ void install_interrupt_handlers() {
 }
 
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
-  const auto t_start = Clock::now();
-  prepare_output_folder(opt.out_dir, opt.overwrite, opt.resume);
-  const fs::path dir(opt.out_dir);
-  if (!opt.resume) write_file_atomic((dir / "case.toml").string(), write_case_toml(cfg));
+  SingleProcess single;
+  return run_case(cfg, opt, single);
+}
 
-  const SolverSetup setup = build_setup(cfg);
+RunResult run_case(const CaseConfig& cfg, const RunOptions& opt, RunGroup& group) {
+  const auto t_start = Clock::now();
+  const fs::path dir(opt.out_dir);
+  // The root prepares the folder; a refusal (InputError) reaches every process through the
+  // collective after it, so all of them stop with exit 2 before anything runs.
+  std::optional<InputError> refused;
+  if (group.root()) {
+    try {
+      prepare_output_folder(opt.out_dir, opt.overwrite, opt.resume);
+      if (!opt.resume) write_file_atomic((dir / "case.toml").string(), write_case_toml(cfg));
+    } catch (const InputError& e) {
+      refused = e;
+    }
+  }
+  if (group.any(refused.has_value())) {
+    if (refused) throw *refused;
+    throw InputError(opt.out_dir, 0, "--out", opt.out_dir, "the root process refused the output folder");
+  }
+
+  const SolverSetup whole = build_setup(cfg);
+  const SolverSetup setup = group.local_setup(whole);
   auto solver = make_solver(setup, cfg.run.backend, cfg.run.precision);
-  RunOutputs out(dir, cfg, setup);
+  solver->attach_exchange(group.exchange());
+  RunOutputs out(dir, cfg, whole, group);
   LoopState ls;
   if (opt.resume) {
     ls = read_checkpoint((dir / "checkpoint.bin").string(), *solver);
@@ -297,14 +377,14 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   }
   const long long step0 = ls.step;
   g_interrupt = 0;
-  RunResult res = TimeLoop(cfg, opt, *solver, out, ls, setup.n_fluid()).run();
+  RunResult res = TimeLoop(cfg, opt, *solver, out, ls, whole.n_fluid(), group).run();
   res.backend = solver->backend();
   res.precision = solver->precision();
   res.threads = setup.threads;
-  res.fluid = solver->n_fluid();
-  res.fluid_initial = setup.n_fluid();
+  res.fluid = size_t(group.sum((long long)solver->n_fluid()));
+  res.boundary = whole.n_boundary();
+  res.fluid_initial = whole.n_fluid();
   res.particles_lost = ls.lost;
-  res.boundary = solver->n_boundary();
   res.wall_total_s = since(t_start);
 
   RunFacts facts;
@@ -312,14 +392,17 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   facts.frames = ls.frames;
   facts.output_seconds = out.seconds();
   facts.resumed = opt.resume;
-  try {
-    write_run_json(opt.out_dir, cfg, setup, *solver, res, facts);
-  } catch (const std::exception& e) {
-    res.status = "failed";
-    res.exit_code = kExitFailed;
-    res.message += (res.message.empty() ? "" : "; ") + std::string("run.json could not be written: ") + e.what();
+  facts.parallel = group.report();
+  if (group.root()) {
+    try {
+      write_run_json(opt.out_dir, cfg, setup, *solver, res, facts);
+    } catch (const std::exception& e) {
+      res.status = "failed";
+      res.exit_code = kExitFailed;
+      res.message += (res.message.empty() ? "" : "; ") + std::string("run.json could not be written: ") + e.what();
+    }
+    print_run_summary(res, facts, opt.out_dir, opt.quiet);
   }
-  print_run_summary(res, facts, opt.out_dir, opt.quiet);
   return res;
 }
 

@@ -8,6 +8,7 @@
 namespace gridsph {
 
 class RunObserver;
+class RunGroup;
 
 struct RunOptions {
   std::string out_dir = "out";
@@ -43,6 +44,9 @@ struct RunResult {
 };
 
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt);
+// The same run by the processes of `group` (a decomposed run under mpirun: src/mpi), each with
+// its block of the domain; the root writes the files, every process its piece of each frame.
+RunResult run_case(const CaseConfig& cfg, const RunOptions& opt, RunGroup& group);
 
 // Installs SIGINT/SIGTERM handlers that ask the running loop to stop after the current step.
 void install_interrupt_handlers();

@@ -19,6 +19,7 @@ void write_run_json(const std::string& dir, const CaseConfig& cfg, const SolverS
   j["precision"] = res.precision;
   j["backend"] = res.backend;
   j["threads"] = res.threads;
+  j["parallel"] = facts.parallel;
   j["particles"] = {{"fluid", res.fluid}, {"boundary", res.boundary}, {"fluid_initial", res.fluid_initial}};
   j["h"] = setup.physics.h;
   j["c0"] = setup.physics.c0;

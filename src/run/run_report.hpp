@@ -3,6 +3,8 @@
 // scripts and for compare) and the one summary line on stderr.
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "model/case_config.hpp"
 #include "model/solver.hpp"
 #include "run/run_loop.hpp"
@@ -14,6 +16,7 @@ struct RunFacts {
   long long frames = 0;
   double output_seconds = 0;  // wall time spent writing frames and gauges
   bool resumed = false;
+  nlohmann::json parallel;  // RunGroup::report(): ranks, blocks, exchange statistics
 };
 
 void write_run_json(const std::string& dir, const CaseConfig& cfg, const SolverSetup& setup, const Solver& solver,
