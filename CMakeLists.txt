@@ -31,6 +31,11 @@ else()
 endif()
 option(GRIDSPH_VIEW "Build the OpenGL live view (needs glfw3, epoxy, imgui, stb)" ${_view_default})
 
+# MPI domain decomposition (mpirun -np N gridsph run): on when an MPI is found (Debian's
+# libopenmpi-dev, installed by scripts/install_deps.sh; MPICH or a cluster's MPI work too).
+find_package(MPI QUIET COMPONENTS CXX)
+option(GRIDSPH_MPI "Build the MPI domain decomposition (needs an MPI)" ${MPI_CXX_FOUND})
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
@@ -57,6 +62,8 @@ target_include_directories(gridsph_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/sr
 # host: everything but the backends' kernels (case files, output, measurements, run loop).
 file(GLOB GRIDSPH_HOST_SOURCES CONFIGURE_DEPENDS
   src/case/*.cpp src/io/*.cpp src/measure/*.cpp src/run/*.cpp src/cpu/*.cpp)
+# The decomposition's arithmetic needs no MPI (gridsph check --ranks N prints it in any build).
+list(APPEND GRIDSPH_HOST_SOURCES src/mpi/decomposition.cpp)
 add_library(gridsph_lib STATIC ${GRIDSPH_HOST_SOURCES})
 target_link_libraries(gridsph_lib PUBLIC gridsph_core OpenMP::OpenMP_CXX fmt::fmt
                       nlohmann_json::nlohmann_json PkgConfig::TOMLPP)
@@ -83,6 +90,13 @@ endif()
 if(GRIDSPH_VIEW)
   add_subdirectory(src/view)
 endif()
+if(GRIDSPH_MPI)
+  add_library(gridsph_mpi STATIC src/mpi/mpi_comm.cpp src/mpi/halo_exchange.cpp src/mpi/mpi_group.cpp)
+  target_link_libraries(gridsph_mpi PUBLIC gridsph_lib MPI::MPI_CXX)
+  target_compile_definitions(gridsph_mpi PUBLIC GRIDSPH_HAVE_MPI=1)
+  gridsph_warnings(gridsph_mpi)
+endif()
+message(STATUS "gridsph: MPI (GRIDSPH_MPI) ${GRIDSPH_MPI}")
 message(STATUS "gridsph: live view (GRIDSPH_VIEW) ${GRIDSPH_VIEW}")
 
 # ---- program --------------------------------------------------------------------------------
@@ -92,6 +106,9 @@ target_link_libraries(gridsph PRIVATE gridsph_lib ${GRIDSPH_CUDA_BACKEND} CLI11:
 if(GRIDSPH_VIEW)
   target_link_libraries(gridsph PRIVATE gridsph_view)
   target_compile_definitions(gridsph PRIVATE GRIDSPH_HAVE_VIEW=1)
+endif()
+if(GRIDSPH_MPI)
+  target_link_libraries(gridsph PRIVATE gridsph_mpi)
 endif()
 gridsph_warnings(gridsph)
 

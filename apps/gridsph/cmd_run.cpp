@@ -7,6 +7,7 @@
 #include "case/input_error.hpp"
 #include "commands.hpp"
 #include "option_checks.hpp"
+#include "parallel.hpp"
 #include "run/run_loop.hpp"
 #ifdef GRIDSPH_HAVE_VIEW
 #include "view/live_view.hpp"
@@ -92,7 +93,7 @@ void add_run_command(CLI::App& app) {
     if (args->view) throw InputError("gridsph run", 0, "--view", "", kNoViewMessage);
 #endif
     install_interrupt_handlers();
-    const RunResult r = run_case(cfg, opt);
+    const RunResult r = run_case(cfg, opt, run_group());
     g_exit_code = r.exit_code;
 #ifdef GRIDSPH_HAVE_VIEW
     if (live) {

@@ -5,6 +5,7 @@
 
 #include "case/input_error.hpp"
 #include "commands.hpp"
+#include "parallel.hpp"
 #include "model/solver.hpp"
 
 namespace gridsph::app {
@@ -13,6 +14,13 @@ int g_exit_code = 0;
 
 int main(int argc, char** argv) {
   using namespace gridsph;
+  app::start_parallel(argc, argv);
+  // In a decomposed run every rank reads the same case and meets the same input errors: the root
+  // reports them; another failure on one rank alone stops them all.
+  const bool root = app::run_group().root();
+  auto error = [&](const std::exception& e) {
+    if (root) fmt::print(stderr, "gridsph: error: {}\n", e.what());
+  };
   CLI::App app{"gridsph - SPH fluid simulation with a computational grid for precision per unit of speed"};
   app.set_version_flag("--version", std::string("gridsph ") + GRIDSPH_VERSION);
   app.require_subcommand(1);
@@ -27,17 +35,18 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : kInputErrorExitCode;
   } catch (const InputError& e) {
-    fmt::print(stderr, "gridsph: error: {}\n", e.what());
+    error(e);
     return kInputErrorExitCode;
   } catch (const BackendUnavailable& e) {
-    fmt::print(stderr, "gridsph: error: {}\n", e.what());
+    error(e);
     return kInputErrorExitCode;
   } catch (const std::invalid_argument& e) {
-    fmt::print(stderr, "gridsph: error: {}\n", e.what());
+    error(e);
     return kInputErrorExitCode;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "gridsph: error: {}\n", e.what());
-    return 1;
+    fmt::print(stderr, "gridsph: error{}: {}\n",
+               app::is_parallel() ? fmt::format(" (rank {})", app::run_group().rank()) : std::string(), e.what());
+    app::abort_all(1);
   }
   return app::g_exit_code;
 }

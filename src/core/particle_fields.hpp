@@ -23,7 +23,10 @@ enum FieldFlag : unsigned {
   kHalo = 16u,      // sent when a ghost is made for a neighbouring process: what the density pass
                     // reads of it (position) and what orders it (id)
   kRefresh = 32u,   // sent again after the density pass: what the force pass reads of a neighbour
-                    // that the density pass changed (density; velocity, after the first half kick)
+                    // that the density pass changed (density, pressure; velocity, after the first
+                    // half kick). The pressure is sent, not recomputed: the compiler may contract
+                    // the EOS's product and subtraction into an FMA in one loop and not in another,
+                    // and a ghost must carry its owner's bits.
 };
 
 // Moving fluid particles.
@@ -33,7 +36,7 @@ enum FieldFlag : unsigned {
   X(v, Vel, true, kPermuted | kSaved | kSnapshot | kRefresh)                       \
   X(a, Real, true, kPermuted | kSaved)                                             \
   X(rho, Real, false, kSaved | kSnapshot | kRefresh)                               \
-  X(p, Real, false, kSaved | kSnapshot)                                            \
+  X(p, Real, false, kSaved | kSnapshot | kRefresh)                                 \
   X(dtc, Real, false, kSaved)                                                      \
   X(lin, int32_t, false, kPermuted | kSaved)                                       \
   X(id, uint32_t, false, kPermuted | kSaved | kSnapshot | kHalo)                   \

@@ -171,6 +171,7 @@ class CpuSolver final : public SolverBase<P, D> {
     }
     if (!lost.empty()) this->record_lost(lost.data(), lost.size());
     if (keep.size() != size_t(f.n)) compact_host(hp_.f, keep);
+    this->ghosts_ = 0;
   }
   void take_outside(int axis, int lo, int hi, PackedParticles& below, PackedParticles& above) override {
     const auto f = hp_.fluid_view();
@@ -195,6 +196,7 @@ class CpuSolver final : public SolverBase<P, D> {
     }
     unpack_host(hp_.f, idx.data(), in);
     for (size_t k = 0; k < in.count; ++k) f.ghost[n0 + k] = ghost ? 1 : 0;
+    if (ghost) this->ghosts_ += in.count;
     if (slots) slots->index = std::move(idx);
   }
   void pack_layer(int axis, int layer, unsigned flags, PackedParticles& out, ParticleSelection& sel) override {
@@ -214,15 +216,14 @@ class CpuSolver final : public SolverBase<P, D> {
     for (int32_t& i : sel.index) i = inv_perm_[size_t(i)];
   }
   // The force pass reads p / rho^2 and the sound speed of a neighbour: a ghost's follow from the
-  // density its owner computed, with the same expressions, so they are the owner's bits.
+  // density and pressure its owner computed (received), by products and a quotient that leave
+  // the compiler nothing to contract, so they are the owner's bits.
   void ghosts_refreshed() override {
     const auto f = hp_.fluid_view();
     for (int i = 0; i < f.n; ++i) {
       if (!f.ghost[i]) continue;
-      const Real rho = f.rho[i];
-      f.p[i] = k_.eos.pressure(rho);
-      pr_[size_t(i)] = pressure_term(rho, f.p[i]);
-      c_[size_t(i)] = k_.eos.sound_speed(rho);
+      pr_[size_t(i)] = pressure_term(f.rho[i], f.p[i]);
+      c_[size_t(i)] = k_.eos.sound_speed(f.rho[i]);
     }
   }
 

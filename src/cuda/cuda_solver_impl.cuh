@@ -69,7 +69,12 @@ struct CudaRuntime {
   cudaStream_t stream = nullptr;
   PinnedFlags* pinned = nullptr;
 
-  CudaRuntime() {
+  explicit CudaRuntime(int device) {
+    if (device >= 0) {  // a rank of a decomposed run: the device of its local rank, among those there are
+      int count = 1;
+      GRIDSPH_CUDA_CHECK(cudaGetDeviceCount(&count));
+      GRIDSPH_CUDA_CHECK(cudaSetDevice(device % std::max(count, 1)));
+    }
     GRIDSPH_CUDA_CHECK(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking));
     GRIDSPH_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&pinned), sizeof(PinnedFlags)));
     *pinned = PinnedFlags{};
@@ -93,7 +98,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
 
  public:
   explicit CudaSolver(const SolverSetup& s)
-      : CudaRuntime(), Base(s, std::make_unique<EventPhaseClock>(CudaRuntime::stream)) {
+      : CudaRuntime(s.device), Base(s, std::make_unique<EventPhaseClock>(CudaRuntime::stream)) {
     // Sort keys (bin, id): the bins 0 .. ncells (ncells: removed) above the ids' bits.
     id_bits_ = bits_for(hp_.n_fluid_initial > 0 ? hp_.n_fluid_initial - 1 : 0);
     key_bits_ = id_bits_ + bits_for(uint64_t(ncells_));
@@ -364,6 +369,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     }
     const int kept = select(flag_a_, n, idx_a_);
     if (kept != n) compact(idx_a_, kept);
+    this->ghosts_ = 0;
   }
   void take_outside(int axis, int lo, int hi, PackedParticles& below, PackedParticles& above) override {
     const int n = n_;
@@ -384,6 +390,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
              Real(this->rho0_), uint8_t(ghost ? 1 : 0));
       unpack_device(iota_.data() + n0, in);  // iota_: 0, 1, 2, ...: the slots n0 .. n0 + count
     }
+    if (ghost) this->ghosts_ += size_t(count);
     if (slots) {
       slots->index.resize(size_t(count));
       for (int k = 0; k < count; ++k) slots->index[size_t(k)] = n0 + k;
@@ -416,9 +423,8 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
                                        cudaMemcpyDeviceToHost, stream));
     GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
   }
-  void ghosts_refreshed() override {
-    if (n_ > 0) launch("ghost_eos", ghost_eos_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(), k_);
-  }
+  // The force kernel reads a neighbour's density and pressure, both received: nothing to derive.
+  void ghosts_refreshed() override {}
 
   int id_bits_ = 1, key_bits_ = 2;
   int n_ = 0;       // fluid particles here (the arrays' first n_ entries)

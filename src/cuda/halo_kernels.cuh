@@ -123,12 +123,5 @@ __global__ void remap_kernel(const int32_t* __restrict__ inv, int32_t* idx, int 
   if (k < n) idx[k] = inv[idx[k]];
 }
 
-// A ghost's pressure from the density its owner computed (the same expression, the same bits).
-template <class P, int D>
-__global__ void ghost_eos_kernel(FluidView<P, D> f, Constants<typename P::Real, D> k) {
-  const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < f.n && f.ghost[i]) f.p[i] = k.eos.pressure(f.rho[i]);
-}
-
 }  // namespace
 }  // namespace gridsph::cuda_detail

@@ -23,6 +23,7 @@ struct SolverSetup {
   std::vector<double> fluid_vel;      // dim values per fluid particle [m/s]; empty: at rest
   std::vector<double> boundary_pos;   // dim values per boundary particle [m]
   int threads = 0;                    // OpenMP threads; 0: the runtime default
+  int device = -1;                    // CUDA: the device of this process (a rank's local rank); -1: the current
   // Decomposed runs: each process's particles carry their global ids; fluid ids are below
   // n_fluid_total, boundary ids from it on. Empty / 0: ids in order (fluid 0 .. n-1, boundary n ..).
   std::vector<uint32_t> fluid_id, boundary_id;

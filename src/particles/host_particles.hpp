@@ -19,6 +19,7 @@
 #include "model/snapshot.hpp"
 #include "model/solver.hpp"
 #include "model/solver_setup.hpp"
+#include "particles/host_packing.hpp"
 #include "particles/particle_arrays.hpp"
 
 namespace gridsph {
@@ -185,9 +186,19 @@ struct HostParticles {
   // Bins the fixed boundary particles and sorts them by cell, once per run, for every backend:
   // a stable counting sort, so the order is the unique stable one. Fills start (cell_count + 1
   // entries: cell c holds [start[c], start[c + 1])). A particle outside the domain throws.
-  void sort_boundary(const GridFrame<D>& g, std::vector<int32_t>& start) {
-    const size_t m = nb();
+  // drop_outside (a process of a decomposed run): a particle outside this block's cells (the
+  // policy's rounding can put one at the block's edge a cell further than its share said) is not
+  // kept, instead of being an error.
+  void sort_boundary(const GridFrame<D>& g, std::vector<int32_t>& start, bool drop_outside = false) {
     const size_t ncells = size_t(g.cell_count());
+    if (drop_outside) {
+      std::vector<int32_t> keep;
+      const auto bv = boundary_view();
+      for (int i = 0; i < bv.n; ++i)
+        if (g.inside(P::cell_of(P::template load<D>(bv.x, bv.cell, i), g))) keep.push_back(i);
+      if (keep.size() != nb()) compact_host(b, keep);
+    }
+    const size_t m = nb();
     const auto bv = boundary_view();
     for (size_t i = 0; i < m; ++i) {
       const auto pos = P::template load<D>(bv.x, bv.cell, int(i));

@@ -6,7 +6,11 @@
 
 namespace gridsph {
 
-struct ForceSummary;
+// What the force pass reports back to the step.
+struct ForceSummary {
+  double dt_min = 1e300;  // smallest per-particle time-step bound (before the Courant factor)
+  int non_finite = 0;     // particles with a non-finite density, acceleration or bound
+};
 
 class ParticleExchange {
  public:

@@ -31,12 +31,6 @@
 
 namespace gridsph {
 
-// What the force pass reports back to the step.
-struct ForceSummary {
-  double dt_min = 1e300;  // smallest per-particle time-step bound (before the Courant factor)
-  int non_finite = 0;     // particles with a non-finite density, acceleration or bound
-};
-
 template <class P, int D>
 class SolverBase : public Solver, public HaloStore {
  public:
@@ -56,12 +50,12 @@ class SolverBase : public Solver, public HaloStore {
         rho_max_(s.physics.rho_max < double(std::numeric_limits<Real>::max()) ? Real(s.physics.rho_max)
                                                                               : std::numeric_limits<Real>::max()) {
     hp_.init(s, g_);
-    hp_.sort_boundary(g_, bstart_);  // boundary particles never move: sorted once
+    hp_.sort_boundary(g_, bstart_, decomposed_);  // boundary particles never move: sorted once
   }
 
   std::string precision() const final { return P::name; }
   int dim() const final { return D; }
-  size_t n_fluid() const final { return hp_.nf(); }
+  size_t n_fluid() const final { return hp_.nf() - ghosts_; }  // own particles (not ghosts)
   size_t n_boundary() const final { return hp_.nb(); }
 
   // NNPS, density (6), EOS (14), kick (1/2), momentum (7) and external forces. In a decomposed
@@ -124,6 +118,7 @@ class SolverBase : public Solver, public HaloStore {
   void load_state(std::istream& in) final {
     const size_t nb_case = hp_.nb();
     hp_.load(in);
+    ghosts_ = 0;
     if (decomposed()) {
       std::vector<int32_t> fluid, boundary;
       const auto fv = hp_.fluid_view();
@@ -137,7 +132,7 @@ class SolverBase : public Solver, public HaloStore {
     }
     if (hp_.nb() != nb_case)
       throw std::runtime_error(fmt::format("checkpoint: {} boundary particles where the case has {}", hp_.nb(), nb_case));
-    hp_.sort_boundary(g_, bstart_);
+    hp_.sort_boundary(g_, bstart_, decomposed_);
     push();
   }
 
@@ -147,7 +142,7 @@ class SolverBase : public Solver, public HaloStore {
     ncells_ = int(g_.cell_count());
     own_ = owned_box(local);
     hp_.init_boundary(local, g_);
-    hp_.sort_boundary(g_, bstart_);
+    hp_.sort_boundary(g_, bstart_, true);
     regridded();
   }
 
@@ -233,6 +228,7 @@ class SolverBase : public Solver, public HaloStore {
   Real rho_min_, rho_max_;        // the density range of a fluid particle (physics.rho_min/max)
   std::vector<LostParticle> lost_;  // removed since the last take_lost()
   ParticleExchange* exchange_ = nullptr;
+  size_t ghosts_ = 0;  // ghost particles in the arrays (a decomposed run's halo; backends keep it)
 };
 
 }  // namespace gridsph
