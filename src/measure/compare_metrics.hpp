@@ -26,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include "model/snapshot.hpp"
+
 
 namespace gridsph {
 
@@ -56,5 +58,57 @@ struct DeviationMetrics {
 // x_com), z_impact = x_wall / a - 0.5. Throws std::runtime_error if the output times of the
 // common rows differ.
 DeviationMetrics compare_series(const GaugeSeries& mode, const GaugeSeries& ref, double a, double z_impact);
+
+// ---- Time windows (the chaos floor per window) ---------------------------------------------
+// A window holds the output times t with t_lo < t <= t_hi (t < t_hi when !include_hi), t > 0.
+// compare uses "pre_impact" = (0, t_impact) (the whole run if the reference never reaches the
+// wall), then consecutive windows (0, w], (w, 2w], ... up to t_end.
+struct TimeWindow {
+  std::string label;
+  double t_lo = 0, t_hi = 0;
+  bool include_hi = true;
+};
+// The same metrics as compare_series over one window (E_kin relative to the reference's peak
+// over the whole run, as mse_ekin_rel).
+struct WindowMetrics {
+  TimeWindow window;
+  size_t n_times = 0;
+  double mse = 0, mse_H = 0, mse_ekin_rel = 0, mse_xcom = 0;
+};
+// The smallest of 1, 2, 5 x 10^k that is >= t_end / 10 (t_end 0.3 -> 0.05, 1 -> 0.1, 3 -> 0.5,
+// 100 -> 10): about ten windows whatever the run's length.
+double default_window_width(double t_end);
+// pre_impact (t_impact NaN: the whole run) and the consecutive windows of `width` up to t_end.
+std::vector<TimeWindow> compare_windows(double t_end, double t_impact, double width);
+// Throws std::runtime_error like compare_series.
+std::vector<WindowMetrics> window_metrics(const GaugeSeries& mode, const GaugeSeries& ref, double a,
+                                          const std::vector<TimeWindow>& windows);
+
+// ---- The ensemble band ------------------------------------------------------------------------
+// The band of an ensemble of runs (the double reference and its perturbed runs) at each output
+// time: lo/hi = min/max over the members of each gauge (E_kin as it is, x_com in m). Members are
+// compared over their common leading output times (times checked as in compare_series). A time
+// where every member is NaN has a NaN band (a mode that is NaN there counts as inside).
+struct GaugeBand {
+  std::vector<double> t;
+  GaugeSeries lo, hi;
+};
+GaugeBand ensemble_band(const std::vector<const GaugeSeries*>& members);
+// Fraction of the output times t > 0 (common to `mode` and the band) at which the mode lies
+// inside [lo, hi], per gauge (Z, H, E_kin, x_com; NaN for a gauge either side lacks).
+struct BandFractions {
+  double Z = 0, H = 0, E_kin = 0, x_com = 0;
+  size_t n_times = 0;
+};
+BandFractions inside_band(const GaugeSeries& mode, const GaugeBand& band);
+
+// ---- The precision error before chaos -----------------------------------------------------------
+// RMS distance between the fluid particles of two snapshots matched by id (both ordered by id,
+// fluid first, as Solver::snapshot gives them; particles removed from either are skipped and
+// counted in *unmatched), divided by dx. NaN if no particle matches.
+double rms_distance_by_id(const Snapshot& a, const Snapshot& b, double dx, size_t* unmatched = nullptr);
+// Least-squares fit of ln y = c + rate * t over the points with y > 0 and finite; NaN with fewer
+// than two such points or no spread in t.
+double exponential_rate(const std::vector<double>& t, const std::vector<double>& y);
 
 }  // namespace gridsph
