@@ -4,13 +4,21 @@
 Usage: /usr/bin/python3 scripts/plot_compare.py OUT [--validation DIR] [--time T]
                                                     [--color speed|pressure]
 
-Reads OUT/compare.csv (modes, and the run folder of each, column `dir`) and each run's
-gauges.csv, run.json, case.toml and frames.pvd; writes into OUT:
+Reads OUT/compare.csv (modes, and the run folder of each, column `dir`; the row `floor` and
+rows with status `refused` have no figure of their own) and each run's gauges.csv, run.json,
+case.toml and frames.pvd; writes into OUT:
   fig5_surge_front.png  Z = x_front/a against T = t sqrt(2g/a) for every mode, with the
-                        Martin & Moyce (1952) points (martin_moyce_1952_front_n2.csv)
-  fig6_mse_time.png     bars per mode: elapsed time (the loop) and MSE of Z against double
+                        Martin & Moyce (1952) points (martin_moyce_1952_front_n2.csv) and, when
+                        OUT/band.csv exists, the band of double's perturbed runs (grey; an inset
+                        zooms on the band where it is widest)
+  fig6_mse_time.png     bars per mode: elapsed time (the loop) and MSE of Z against double, with
+                        the chaos floor (dashed) when compare.csv has a floor row
   fig7_particles.png    the particles at time T (default: each run's last frame), one panel per
                         mode, fluid coloured by speed (or pressure), boundary grey
+  precision_error.png   (with OUT/precision_error.csv) RMS distance to double in dx against the
+                        step, every mode and the floor's perturbed double, log scale
+  floor_windows.png     (with OUT/compare_windows.csv and a floor) the MSE of Z, H, E_kin and
+                        x_com per time window: every mode and the floor
 The Martin & Moyce folder: --validation DIR, else $GRIDSPH_VALIDATION_DIR, else
 <repo>/validation, else <repo>/../shared/validation (the folder `shared` next to the
 repository root), whichever holds martin_moyce_1952_front_n2.csv; without it
@@ -63,6 +71,7 @@ def validation_dir(arg):
 
 
 def read_compare(out):
+    """The mode rows of compare.csv (with a run folder), and the floor row (or None)."""
     path = os.path.join(out, "compare.csv")
     if not os.path.isfile(path):
         raise RuntimeError(f"{path} not found (run gridsph compare first)")
@@ -70,7 +79,22 @@ def read_compare(out):
         rows = list(csv.DictReader(f))
     for r in rows:
         r["dir"] = os.path.join(out, r.get("dir") or r["mode"])
-    return rows
+    floor = next((r for r in rows if r["mode"] == "floor"), None)
+    modes = [r for r in rows if r["mode"] != "floor" and r.get("status") not in ("refused", "not_run")
+             and os.path.isfile(os.path.join(r["dir"], "gauges.csv"))]
+    return modes, floor
+
+
+def read_csv_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def fnum(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return float("nan")
 
 
 def case_info(run_dir):
@@ -89,6 +113,15 @@ def case_info(run_dir):
 
 def fig5(rows, out, vdir):
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    band_path = os.path.join(out, "band.csv")
+    band = read_table(band_path) if os.path.isfile(band_path) else None
+    if band:
+        n_members = 0
+        ens = os.path.join(out, "ensemble.csv")
+        if os.path.isfile(ens):
+            n_members = len(read_csv_rows(ens))
+        ax.fill_between(band["T"], band["Z_lo"], band["Z_hi"], color="0.6", alpha=0.5, lw=0, zorder=0,
+                        label=f"double + {n_members} perturbed (band)")
     for r in rows:
         g = read_table(os.path.join(r["dir"], "gauges.csv"))
         ax.plot(g["T"], g["Z"], "-", color=COLORS.get(r["mode"]), label=f"{r['mode']} ({r['status']})", lw=1.4)
@@ -106,13 +139,44 @@ def fig5(rows, out, vdir):
     ax.set_ylabel(r"$Z = x_{front}/a$")
     ax.set_title("Surge front (Fig. 5)")
     ax.grid(alpha=0.3)
-    ax.legend()
+    ax.legend(loc="lower right", fontsize=8)
+    if band:
+        band_inset(ax, band, rows)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig5_surge_front.png"), dpi=120)
     plt.close(fig)
 
 
-def fig6(rows, out):
+def band_inset(ax, band, rows):
+    """An inset around the time where the band is widest relative to the modes' spread, so that a
+    band of a few dx (invisible at full scale) can be told apart from the modes."""
+    width = [hi - lo for lo, hi in zip(band["Z_lo"], band["Z_hi"])]
+    finite = [(w, i) for i, w in enumerate(width) if math.isfinite(w)]
+    if not finite or max(finite)[0] <= 0:
+        return
+    i = max(finite)[1]
+    lo_i, hi_i = max(0, i - 6), min(len(width), i + 7)
+    ins = ax.inset_axes([0.08, 0.55, 0.38, 0.38])
+    ins.fill_between(band["T"][lo_i:hi_i], band["Z_lo"][lo_i:hi_i], band["Z_hi"][lo_i:hi_i], color="0.6", alpha=0.5,
+                     lw=0)
+    ys = band["Z_lo"][lo_i:hi_i] + band["Z_hi"][lo_i:hi_i]
+    for r in rows:
+        g = read_table(os.path.join(r["dir"], "gauges.csv"))
+        n = min(hi_i, len(g["T"]))
+        if n <= lo_i:
+            continue
+        ins.plot(g["T"][lo_i:n], g["Z"][lo_i:n], ".-", color=COLORS.get(r["mode"]), lw=1, ms=3)
+        ys += g["Z"][lo_i:n]
+    ys = [y for y in ys if math.isfinite(y)]
+    if ys:
+        pad = 0.1 * (max(ys) - min(ys) or 1e-3)
+        ins.set_ylim(min(ys) - pad, max(ys) + pad)
+    ins.tick_params(labelsize=6)
+    ins.set_title("zoom: widest band", fontsize=7)
+    ins.grid(alpha=0.3)
+
+
+def fig6(rows, out, floor=None):
     modes = [r["mode"] for r in rows]
     elapsed = [float(r["elapsed_s"]) for r in rows]
     mse = [float(r["mse"]) for r in rows]
@@ -129,6 +193,11 @@ def fig6(rows, out):
         if m == "double" and v == 0:
             a2.annotate("reference", (i, 0.02), xycoords=("data", "axes fraction"), ha="center")
     positive = [v for v in shown if v > 0]
+    f_mse = fnum(floor["mse"]) if floor else float("nan")
+    if math.isfinite(f_mse) and f_mse > 0:
+        a2.axhline(f_mse, color="k", ls="--", lw=1, label=f"chaos floor {f_mse:.3g}")
+        a2.legend(fontsize=8)
+        positive.append(f_mse)
     if positive and max(positive) / min(positive) > 100:
         a2.set_yscale("log")
     a2.set_ylabel(r"MSE of $Z$ against double")
@@ -196,6 +265,65 @@ def fig7(rows, out, t_want, color_by):
     plt.close(fig)
 
 
+def fig_precision_error(out):
+    path = os.path.join(out, "precision_error.csv")
+    if not os.path.isfile(path):
+        return False
+    t = read_table(path)
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    for name, col in t.items():
+        if not name.startswith("rms_dx_"):
+            continue
+        mode = name[len("rms_dx_"):]
+        pts = [(s, v) for s, v in zip(t["step"], col) if v > 0 and math.isfinite(v)]
+        if not pts:
+            continue
+        style = dict(color="k", ls="--") if mode == "floor" else dict(color=COLORS.get(mode))
+        label = "floor (perturbed double)" if mode == "floor" else mode
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], lw=1.5, label=label, **style)
+    ax.set_yscale("log")
+    ax.set_xlabel("step (fixed dt, all modes in lockstep)")
+    ax.set_ylabel("RMS distance to double [dx]")
+    ax.set_title("Precision error before chaos")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "precision_error.png"), dpi=120)
+    plt.close(fig)
+    return True
+
+
+def fig_floor_windows(out, modes):
+    path = os.path.join(out, "compare_windows.csv")
+    if not os.path.isfile(path):
+        return False
+    rows = [r for r in read_csv_rows(path) if r["window"] != "pre_impact"]
+    if not any(r["mode"] == "floor" for r in rows):
+        return False
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    qty = [("mse", "Z"), ("mse_H", "H"), ("mse_ekin_rel", "E_kin / peak"), ("mse_xcom", "x_com / a")]
+    names = [m for m in modes if m != "double"] + ["floor"]
+    for ax, (col, label) in zip(axes.flat, qty):
+        for name in names:
+            pts = [(0.5 * (fnum(r["t_lo"]) + fnum(r["t_hi"])), fnum(r[col])) for r in rows if r["mode"] == name]
+            pts = [p for p in pts if math.isfinite(p[1]) and p[1] > 0]
+            if not pts:
+                continue
+            style = dict(color="k", ls="--", marker="s") if name == "floor" else dict(color=COLORS.get(name), marker="o")
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], lw=1.2, ms=3, label=name, **style)
+        ax.set_yscale("log")
+        ax.set_title(f"MSE of {label} per window")
+        ax.grid(alpha=0.3, which="both")
+    for ax in axes[1]:
+        ax.set_xlabel("t [s] (window centre)")
+    axes[0][0].legend(fontsize=8)
+    fig.suptitle("Each mode against double, and the chaos floor (double against perturbed double)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "floor_windows.png"), dpi=120)
+    plt.close(fig)
+    return True
+
+
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("out", help="gridsph compare output folder")
@@ -203,17 +331,22 @@ def main(argv):
     p.add_argument("--time", type=float, default=None, help="time of fig7 [s] (nearest frame; default: last)")
     p.add_argument("--color", choices=["speed", "pressure"], default="speed", help="colouring of fig7")
     args = p.parse_args(argv)
+    names = ["fig5_surge_front.png", "fig6_mse_time.png", "fig7_particles.png"]
     try:
-        rows = read_compare(args.out)
+        rows, floor = read_compare(args.out)
         if not rows:
-            raise RuntimeError(f"{args.out}/compare.csv has no rows")
+            raise RuntimeError(f"{args.out}/compare.csv has no mode with gauges")
         fig5(rows, args.out, validation_dir(args.validation))
-        fig6(rows, args.out)
+        fig6(rows, args.out, floor)
         fig7(rows, args.out, args.time, args.color)
+        if fig_precision_error(args.out):
+            names.append("precision_error.png")
+        if fig_floor_windows(args.out, [r["mode"] for r in rows]):
+            names.append("floor_windows.png")
     except Exception as e:  # one line, not a traceback, for the caller
         print(f"plot_compare: error: {e}", file=sys.stderr)
         return 1
-    for name in ("fig5_surge_front.png", "fig6_mse_time.png", "fig7_particles.png"):
+    for name in names:
         print(os.path.join(args.out, name))
     return 0
 
