@@ -241,6 +241,8 @@ def fig7(rows, out, t_want, color_by):
             ax.set_title(f"{r['mode']}: no frames")
             continue
         t, path = frames[-1] if t_want is None else min(frames, key=lambda f: abs(f[0] - t_want))
+        if t_want is not None:
+            print(f"plot_compare: fig7 {r['mode']}: frame at t = {t:g} s (asked for {t_want:g} s)")
         pts, arr = read_vtp(path)
         info = case_info(r["dir"])
         a = info["a"] if info["a"] == info["a"] and info["a"] > 0 else 1.0
