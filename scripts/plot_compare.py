@@ -18,7 +18,8 @@ case.toml and frames.pvd; writes into OUT:
   precision_error.png   (with OUT/precision_error.csv) RMS distance to double in dx against the
                         step, every mode and the floor's perturbed double, log scale
   floor_windows.png     (with OUT/compare_windows.csv and a floor) the MSE of Z, H, E_kin and
-                        x_com per time window: every mode and the floor
+                        x_com per time window: every mode, the floor (the members' mean) and the
+                        range of the members (grey)
 The Martin & Moyce folder: --validation DIR, else $GRIDSPH_VALIDATION_DIR, else
 <repo>/validation, else <repo>/../shared/validation (the folder `shared` next to the
 repository root), whichever holds martin_moyce_1952_front_n2.csv; without it
@@ -305,7 +306,18 @@ def fig_floor_windows(out, modes):
     fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
     qty = [("mse", "Z"), ("mse_H", "H"), ("mse_ekin_rel", "E_kin / peak"), ("mse_xcom", "x_com / a")]
     names = [m for m in modes if m != "double"] + ["floor"]
+    members = sorted({r["mode"] for r in rows if r["mode"].startswith("member_")})
     for ax, (col, label) in zip(axes.flat, qty):
+        if len(members) > 1:  # the members' range around the floor (their mean)
+            spans = {}
+            for r in rows:
+                if r["mode"] in members and math.isfinite(fnum(r[col])) and fnum(r[col]) > 0:
+                    x = 0.5 * (fnum(r["t_lo"]) + fnum(r["t_hi"]))
+                    spans.setdefault(x, []).append(fnum(r[col]))
+            xs = sorted(spans)
+            if xs:
+                ax.fill_between(xs, [min(spans[x]) for x in xs], [max(spans[x]) for x in xs], color="0.75",
+                                alpha=0.6, lw=0, label=f"{len(members)} floor runs (range)")
         for name in names:
             pts = [(0.5 * (fnum(r["t_lo"]) + fnum(r["t_hi"])), fnum(r[col])) for r in rows if r["mode"] == name]
             pts = [p for p in pts if math.isfinite(p[1]) and p[1] > 0]

@@ -98,7 +98,7 @@ std::string fixed(double v, int digits) { return std::isfinite(v) ? fmt::format(
 std::string sci(double v) { return std::isfinite(v) ? fmt::format("{:.3e}", v) : num(v); }
 std::string ratio_text(double v) {
   if (!std::isfinite(v)) return num(v);
-  return v >= 100 ? fmt::format("{:.3g}", v) : fmt::format("{:.2f}", v);
+  return fmt::format("{:.3g}", v);
 }
 
 double ratio(double v, double floor) {
@@ -273,7 +273,8 @@ nlohmann::json options_json(const CaseConfig& cfg, const CompareOptions& opt, co
   j["source"] = cfg.source;
   j["modes"] = modes;
   j["repeat"] = opt.repeat;
-  j["reference"] = opt.reference_dir;
+  // Absolute, so that --resume from another folder finds it.
+  j["reference"] = opt.reference_dir.empty() ? std::string() : fs::absolute(opt.reference_dir).lexically_normal().string();
   j["floor"] = opt.floor;
   j["floor_perturbation"] = perturbation_name(opt.floor_perturbation);
   j["ensemble"] = opt.ensemble;
@@ -361,15 +362,16 @@ namespace {
 void write_windows_csv(const std::string& path, const CompareResult& r) {
   std::string s = join_row({"mode", "window", "t_lo", "t_hi", "n_times", "mse", "mse_H", "mse_ekin_rel", "mse_xcom",
                             "mse_rel_floor", "mse_H_rel_floor", "mse_ekin_rel_rel_floor", "mse_xcom_rel_floor"});
-  std::vector<const ModeRow*> rows;
-  for (const auto& m : r.rows) rows.push_back(&m);
-  if (r.has_floor) rows.push_back(&r.floor);
-  for (const ModeRow* m : rows)
+  std::vector<std::pair<std::string, const ModeRow*>> rows;
+  for (const auto& m : r.rows) rows.push_back({m.mode, &m});
+  if (r.has_floor) rows.push_back({"floor", &r.floor});
+  for (size_t k = 0; k < r.members.size(); ++k) rows.push_back({fmt::format("member_{}", k + 1), &r.members[k]});
+  for (const auto& [name, m] : rows)
     for (size_t w = 0; w < m->windows.size(); ++w) {
       const WindowMetrics& x = m->windows[w];
       const WindowMetrics* f = r.has_floor && w < r.floor.windows.size() ? &r.floor.windows[w] : nullptr;
       auto rel = [&](double v, double WindowMetrics::*fm) { return f ? num(ratio(v, f->*fm)) : num(NAN); };
-      s += join_row({field(m->mode), x.window.label, num(x.window.t_lo), num(x.window.t_hi),
+      s += join_row({field(name), x.window.label, num(x.window.t_lo), num(x.window.t_hi),
                      std::to_string(x.n_times), num(x.mse), num(x.mse_H), num(x.mse_ekin_rel), num(x.mse_xcom),
                      rel(x.mse, &WindowMetrics::mse), rel(x.mse_H, &WindowMetrics::mse_H),
                      rel(x.mse_ekin_rel, &WindowMetrics::mse_ekin_rel), rel(x.mse_xcom, &WindowMetrics::mse_xcom)});
@@ -508,12 +510,14 @@ std::string compare_report_md(const CompareResult& r, const CaseConfig& cfg, con
     };
     for (const Q& q : {Q{"Z", &WindowMetrics::mse}, Q{"H", &WindowMetrics::mse_H},
                        Q{"E_kin / peak", &WindowMetrics::mse_ekin_rel}, Q{"x_com / a", &WindowMetrics::mse_xcom}}) {
-      s += fmt::format("MSE of {} per window: the floor, and each mode / floor\n\n| window [s] | n | floor |", q.name);
+      s += fmt::format("MSE of {} per window: the floor (the members' mean), the members' range relative to "
+                       "it, and each mode / floor\n\n| window [s] | n | floor | members / floor |",
+                       q.name);
       std::vector<const ModeRow*> modes;
       for (const auto& m : r.rows)
         if (m.mode != "double" && m.status != "refused") modes.push_back(&m);
       for (const ModeRow* m : modes) s += " " + m->mode + " / floor |";
-      s += "\n|---|---|---|";
+      s += "\n|---|---|---|---|";
       for (size_t i = 0; i < modes.size(); ++i) s += "---|";
       s += "\n";
       for (size_t w = 0; w < r.floor.windows.size(); ++w) {
@@ -522,6 +526,16 @@ std::string compare_report_md(const CompareResult& r, const CaseConfig& cfg, con
                                                  ? fmt::format("before impact (< {})", num(fw.window.t_hi))
                                                  : fw.window.label,
                          fw.n_times, sci(fw.*q.f));
+        {
+          double lo = kNaN, hi = kNaN;
+          for (const auto& m : r.members) {
+            if (w >= m.windows.size() || !std::isfinite(m.windows[w].*q.f)) continue;
+            const double v = ratio(m.windows[w].*q.f, fw.*q.f);
+            lo = std::isnan(lo) ? v : std::min(lo, v);
+            hi = std::isnan(hi) ? v : std::max(hi, v);
+          }
+          s.append(" ").append(std::isnan(lo) ? std::string("-") : ratio_text(lo) + " - " + ratio_text(hi)).append(" |");
+        }
         for (const ModeRow* m : modes)
           s.append(" ")
               .append(w < m->windows.size() ? ratio_text(ratio(m->windows[w].*q.f, fw.*q.f)) : std::string("-"))

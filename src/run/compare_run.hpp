@@ -45,8 +45,8 @@
 // The floor row: mode "floor", the deviations are the mean over the K members (each against
 // this comparison's double run, even with reference_dir); steps, elapsed and dir are member 1's.
 //
-// Other files: compare_windows.csv (per row and time window: the metrics and their ratio to the
-// floor's), ensemble.csv (per member: the deviations from double), band.csv (t, T and lo/hi of
+// Other files: compare_windows.csv (per row, the floor and each member member_<k>, and time
+// window: the metrics and their ratio to the floor's), ensemble.csv (per member: the deviations from double), band.csv (t, T and lo/hi of
 // Z, H, E_kin, x_com), compare.json (the settings, for --resume), case.toml (the resolved case).
 //
 // Resuming: an interrupted comparison (SIGINT/SIGTERM: each run writes a checkpoint and stops;
