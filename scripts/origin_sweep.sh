@@ -8,9 +8,10 @@
 #   gridsph on PATH), MODES (default double,grid,single,gridf), FACTORS (default
 #   "0 1e1 1e2 2e2 5e2 1e3 1e4 1e5"; the first must be 0), ENSEMBLE (perturbed double runs at the
 #   origin for the floor band, default 4), PARALLEL (translations run at once after the origin,
-#   default 1; with --threads 1, 2 fit two cores), RUN_TIMEOUT (seconds per translation, default
-#   none: on the timeout gridsph gets SIGTERM, records the runs as interrupted, and the sweep goes
-#   on).
+#   default 1; with --threads 1, 2 fit two cores), FROM (the plot measures over t > FROM s,
+#   default 0: the whole run; see scripts/plot_origin_sweep.py), RUN_TIMEOUT (seconds per
+#   translation, default none: on the timeout gridsph gets SIGTERM, records the runs as
+#   interrupted, and the sweep goes on).
 # The origin (k = 0) runs first: every mode, the floor's ENSEMBLE perturbed double runs (one ulp
 # per fluid coordinate) and the precision error; it is the reference of the others, which run
 # every mode with --no-floor and --skip-refused: a mode that cannot represent the case that far
@@ -37,6 +38,7 @@ MODES=${MODES:-double,grid,single,gridf}
 FACTORS=${FACTORS:-0 1e1 1e2 2e2 5e2 1e3 1e4 1e5}
 ENSEMBLE=${ENSEMBLE:-4}
 PARALLEL=${PARALLEL:-1}
+FROM=${FROM:-0}
 PY=/usr/bin/python3
 
 read -r A DIM < <("$PY" -c 'import sys,tomllib; c=tomllib.load(open(sys.argv[1],"rb")); print(c["gauges"]["a"], c.get("case",{}).get("dimension",2))' "$CASE") || {
@@ -92,4 +94,4 @@ for K in $FACTORS; do
 done
 wait
 
-"$PY" "$HERE/plot_origin_sweep.py" "$OUT"
+"$PY" "$HERE/plot_origin_sweep.py" "$OUT" --from "$FROM" | tee -a "$LOG"
