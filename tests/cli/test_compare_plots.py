@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""gridsph compare --plots: a tiny comparison makes the three figures (and plot_compare.py runs
-on its own on the folder). Needs GRIDSPH_BIN (the program) and GRIDSPH_SOURCE_DIR (the repo).
+"""gridsph compare --plots: a tiny comparison makes the three figures of the paper and those of
+the floor and the precision error (and plot_compare.py runs on its own on the folder). Needs GRIDSPH_BIN (the program) and GRIDSPH_SOURCE_DIR (the repo).
 Prints "N passed, M failed"; exit status 0 only if all passed."""
 import os
 import shutil
@@ -10,7 +10,8 @@ import tempfile
 
 BIN = os.environ.get("GRIDSPH_BIN", "")
 SRC = os.environ.get("GRIDSPH_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-FIGS = ("fig5_surge_front.png", "fig6_mse_time.png", "fig7_particles.png")
+FIGS = ("fig5_surge_front.png", "fig6_mse_time.png", "fig7_particles.png", "precision_error.png",
+        "floor_windows.png")
 SHORT = ["--t-end", "0.02", "--set", "resolution.dx=0.003571875", "--set", "time.frame_every=2", "--threads", "1"]
 
 
