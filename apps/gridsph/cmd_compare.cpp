@@ -111,7 +111,7 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--precision-steps", args->precision_steps,
                   "Fixed steps of the precision error before chaos (default 400; 0: none)");
   cmd->add_option("--precision-dt", args->precision_dt,
-                  "Fixed dt of the precision error [s] (default: time.dt, else the rest-state estimate)");
+                  "Fixed dt of the precision error [s] (default: time.dt, else 0.9 x double's stable step at t = 0)");
   cmd->add_option("--window", args->window,
                   "Width of the time windows of the floor [s] (default: 1, 2 or 5 x 10^k, about t_end/10)");
   cmd->add_flag("--skip-refused", args->skip_refused,

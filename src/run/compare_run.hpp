@@ -76,7 +76,7 @@ struct CompareOptions {
   PerturbationKind floor_perturbation = PerturbationKind::kUlp;
   int ensemble = 1;             // perturbed double runs, member 1 being the floor run
   long long precision_steps = 400;  // the precision error's fixed steps; 0: none
-  double precision_dt = 0;      // 0: time.dt if > 0, else the rest-state estimate
+  double precision_dt = 0;      // 0: time.dt if > 0, else 0.9 x double's stable step at t = 0
   double window = 0;            // width of the time windows [s]; 0: default_window_width(t_end)
   bool skip_refused = false;    // a mode that cannot represent the case is a row "refused", not an error
   bool resume = false;          // continue out_dir (see above); the other settings must be read from it
