@@ -843,7 +843,7 @@ CompareResult run_compare(const CaseConfig& cfg_in, const CompareOptions& opt) {
   std::map<std::string, GaugeSeries> series;  // by row mode / member name
   for (auto& row : res.rows) {
     timing(row);
-    if (row.status == "refused" || !ref) {
+    if (row.status == "refused" || row.status == "not_run" || !ref) {
       nan_dev(row);
       continue;
     }
@@ -865,7 +865,7 @@ CompareResult run_compare(const CaseConfig& cfg_in, const CompareOptions& opt) {
   if (this_double) band_members.push_back(&*this_double), band_names.push_back("double");
   for (auto& m : res.members) {
     timing(m);
-    if (!this_double || !ref) {
+    if (m.status == "not_run" || !this_double || !ref) {
       nan_dev(m);
       continue;
     }
