@@ -5,11 +5,16 @@
 //
 // A row of candidate cells is a contiguous particle range [b, e) of 12 to 24 particles in 2D, too
 // short for a plain SIMD loop (its remainder runs scalar). So the range is walked in chunks of
-// exactly W lanes, the lanes past e masked (they read particles of other cells: valid memory);
-// only where a chunk would run past the end of the arrays does the rest go one by one. Each lane
-// keeps its own partial sums, added up in lane order at the end.
+// exactly W lanes, the lanes past e masked (they read particles of other cells: valid memory).
+// Where a chunk would run past the end of the arrays, its masked lanes read the last particle
+// instead: the same vector code for every chunk, so a valid lane rounds the same wherever its row
+// lies in the arrays (a scalar tail loop may contract a*b+c into FMAs differently, and a process
+// of a decomposed run, whose arrays end where another process's continue, would then differ from
+// a single process in the last bit). Each lane keeps its own partial sums, added up in lane order
+// at the end.
 //
-// The order of every addition is fixed by the code, never by the thread count.
+// The order of every addition is fixed by the code, never by the thread count or the process
+// count.
 #include "core/hd.hpp"
 
 namespace gridsph::cpu {
@@ -23,7 +28,10 @@ inline void for_row_chunks(int b, int e, int n, Pair&& pair) {
 #pragma omp simd
     for (int l = 0; l < W; ++l) pair(l, jb + l, jb + l < e);
   }
-  for (int j = jb; j < e; ++j) pair(j - jb, j, true);  // e - jb < W here
+  for (; jb < e; jb += W) {  // the last chunk runs past the arrays' end: clamp the masked lanes' reads
+#pragma omp simd
+    for (int l = 0; l < W; ++l) pair(l, gmin(jb + l, n - 1), jb + l < e);
+  }
 }
 
 template <int W, class Real>

@@ -1,5 +1,7 @@
 #include "run/perturbation.hpp"
 
+#include "model/run_group.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -92,7 +94,8 @@ RunResult run_perturbed(const CaseConfig& cfg_in, const Perturbation& p, const R
     SolverSetup setup = build_setup(cfg);
     perturb_setup(setup, p);
     auto solver = make_solver(setup, cfg.run.backend, cfg.run.precision);
-    write_checkpoint((dir / "checkpoint.bin").string(), *solver, LoopState{});
+    SingleProcess single;
+    write_checkpoint((dir / "checkpoint.bin").string(), *solver, LoopState{}, single);
   }
   RunOptions opt = opt_in;
   opt.resume = true;
