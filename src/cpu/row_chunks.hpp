@@ -5,13 +5,14 @@
 //
 // A row of candidate cells is a contiguous particle range [b, e) of 12 to 24 particles in 2D, too
 // short for a plain SIMD loop (its remainder runs scalar). So the range is walked in chunks of
-// exactly W lanes, the lanes past e masked (they read particles of other cells: valid memory).
-// Where a chunk would run past the end of the arrays, its masked lanes read the last particle
-// instead: the same vector code for every chunk, so a valid lane rounds the same wherever its row
-// lies in the arrays (a scalar tail loop may contract a*b+c into FMAs differently, and a process
-// of a decomposed run, whose arrays end where another process's continue, would then differ from
-// a single process in the last bit). Each lane keeps its own partial sums, added up in lane order
-// at the end.
+// exactly W lanes, the lanes past e masked (they read particles of other cells: valid memory,
+// and at the arrays' end the last particle again). Every chunk runs the same loop body: a second
+// copy for the last chunk (a scalar tail, or a clamped one) is compiled on its own, may contract
+// a*b+c into FMAs differently, and then a valid lane rounds differently depending on where its
+// row lies in the arrays, which is what differs between one process and the processes of a
+// decomposed run. (Measured on the 2D dam break, 1 thread: the single body is also about twice
+// as fast as the main loop plus a clamped tail.) Each lane keeps its own partial sums, added up
+// in lane order at the end.
 //
 // The order of every addition is fixed by the code, never by the thread count or the process
 // count.
@@ -23,14 +24,10 @@ namespace gridsph::cpu {
 // padding lanes of the last chunk. n is the length of the arrays behind j.
 template <int W, class Pair>
 inline void for_row_chunks(int b, int e, int n, Pair&& pair) {
-  int jb = b;
-  for (; jb < e && jb + W <= n; jb += W) {
+  const int last = n - 1;
+  for (int jb = b; jb < e; jb += W) {
 #pragma omp simd
-    for (int l = 0; l < W; ++l) pair(l, jb + l, jb + l < e);
-  }
-  for (; jb < e; jb += W) {  // the last chunk runs past the arrays' end: clamp the masked lanes' reads
-#pragma omp simd
-    for (int l = 0; l < W; ++l) pair(l, gmin(jb + l, n - 1), jb + l < e);
+    for (int l = 0; l < W; ++l) pair(l, gmin(jb + l, last), jb + l < e);
   }
 }
 
