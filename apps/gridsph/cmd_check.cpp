@@ -1,12 +1,59 @@
 // gridsph check CASE.toml: validate and show what would run, without running.
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "case/particle_builder.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
+#include "mpi/decomposition_plan.hpp"
 #include "model/solver.hpp"
 #include "run/make_solver.hpp"
 
 namespace gridsph::app {
+
+namespace {
+
+// The blocks, and per rank the owned cells and the particles it starts with. The halo fluid are
+// the ghosts the rank receives each step (at the start); the imbalance is max / mean of the fluid
+// particles per rank, the work measure the run's load balancing uses.
+void print_decomposition(const SolverSetup& setup, int ranks) {
+  const Decomposition dec = [&] {
+    try {
+      return initial_decomposition(setup, ranks);
+    } catch (const std::invalid_argument& e) {
+      bad_option("--ranks", fmt::format("{}", ranks), e.what());
+    }
+  }();
+  const auto shares = plan_shares(setup, dec);
+  fmt::print("ranks       {}: {}\n", ranks, dec.describe());
+  const char* axes[] = {"x", "x, y", "x, y, z"};
+  fmt::print("  {:<5} {:<24} {:>10} {:>11} {:>10}\n", "rank", fmt::format("owned cells ({})", axes[setup.dim - 1]),
+             "fluid", "halo fluid", "boundary");
+  std::vector<double> work;
+  int64_t halo = 0;
+  constexpr int kShown = 24;  // a long table shows its first and last rows
+  for (const RankShare& s : shares) {
+    work.push_back(double(s.fluid));
+    halo += s.halo_fluid;
+    const bool shown = ranks <= kShown || s.rank < kShown - 4 || s.rank >= ranks - 4;
+    if (!shown) {
+      if (s.rank == kShown - 4) fmt::print("  ... {} more ranks\n", ranks - kShown);
+      continue;
+    }
+    std::string cells;
+    for (int d = 0; d < setup.dim; ++d) cells += fmt::format("{}{}..{}", d ? " x " : "", s.own_lo[d], s.own_hi[d]);
+    fmt::print("  {:<5} {:<24} {:>10} {:>11} {:>10}\n", s.rank, cells, s.fluid, s.halo_fluid, s.boundary);
+  }
+  const auto [lo, hi] = std::minmax_element(work.begin(), work.end());
+  fmt::print("fluid       {:.0f} to {:.0f} particles per rank\n", *lo, *hi);
+  fmt::print("imbalance   {:.3f} (max / mean fluid particles per rank; the run rebalances above 1.1)\n",
+             imbalance(work));
+  fmt::print("halo        {} ghost particles a step at the start ({:.1f} % of the fluid)\n", halo,
+             setup.n_fluid() ? 100.0 * double(halo) / double(setup.n_fluid()) : 0.0);
+}
+
+}  // namespace
 
 void add_check_command(CLI::App& app) {
   auto path = std::make_shared<std::string>();
@@ -14,7 +61,12 @@ void add_check_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("check", "Validate a case and print what would run");
   cmd->add_option("case", *path, "Case file (TOML); omitted: the built-in 2D dam break");
   cmd->add_option("--set", *sets, "Override a case key (repeatable)");
-  cmd->callback([path, sets] {
+  auto ranks = std::make_shared<std::optional<long long>>();
+  cmd->add_option("--ranks", *ranks,
+                  "Also print the decomposition a run on this many MPI processes would start with "
+                  "(mpirun -np N gridsph run)");
+  cmd->callback([path, sets, ranks] {
+    check_at_least("--ranks", *ranks, 1);
     const CaseConfig cfg = load_case(*path, *sets);
     const SolverSetup setup = build_setup(cfg);
     // The solver's own storage figure, from a solver built on the CPU for this case.
@@ -30,6 +82,7 @@ void add_check_command(CLI::App& app) {
                cfg.time.courant, s.steps_estimate, cfg.time.t_end);
     fmt::print("memory      about {:.1f} MiB\n", s.memory_bytes / (1024.0 * 1024.0));
     fmt::print("output      every {} s, a frame every {} outputs\n", cfg.time.output_interval, cfg.time.frame_every);
+    if (*ranks) print_decomposition(setup, int(**ranks));
   });
 }
 

@@ -3,22 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mpi/decomposition_plan.hpp"
+
 namespace gridsph::mpi {
-
-namespace {
-int cell_on(const SolverSetup& s, double x, int axis) {
-  const int c = int(std::floor((x - s.grid_origin[axis]) / s.cell_size));
-  return std::clamp(c, 0, s.ncell[axis] - 1);
-}
-}  // namespace
-
-void particle_slabs(const SolverSetup& whole, const std::vector<double>& pos, int stride, std::vector<double> slabs[3]) {
-  const int dim = whole.dim;
-  for (int a = 0; a < 3; ++a) slabs[a].assign(size_t(a < dim ? whole.ncell[a] : 1), 0.0);
-  const size_t n = pos.size() / size_t(stride);
-  for (size_t i = 0; i < n; ++i)
-    for (int a = 0; a < dim; ++a) slabs[a][size_t(cell_on(whole, pos[i * size_t(stride) + size_t(a)], a))] += 1;
-}
 
 MpiGroup::MpiGroup(const Comm& comm, BalanceOptions balance) : comm_(comm), balance_(balance) {}
 
@@ -33,55 +20,14 @@ std::vector<double> MpiGroup::reduce(const std::vector<double>& mine, const std:
 }
 
 SolverSetup MpiGroup::share(const Decomposition& dec) const {
-  const SolverSetup& w = whole_;
-  const int D = w.dim;
-  int own_lo[3], own_hi[3], held_lo[3], held_hi[3];
-  dec.owned(comm_.rank(), own_lo, own_hi);
-  dec.held(comm_.rank(), held_lo, held_hi);
-  SolverSetup s;
-  s.dim = D;
-  s.physics = w.physics;
-  s.cell_size = w.cell_size;
-  s.threads = w.threads;
+  SolverSetup s = share_of(whole_, dec, comm_.rank());
   s.device = local_rank(comm_);
-  s.n_fluid_total = w.n_fluid();
-  for (int d = 0; d < 3; ++d) {
-    s.grid_origin[d] = w.grid_origin[d];
-    s.cell_lo[d] = d < D ? held_lo[d] : 0;
-    s.ncell[d] = d < D ? held_hi[d] - held_lo[d] + 1 : 1;
-    s.own_lo[d] = own_lo[d];
-    s.own_hi[d] = own_hi[d];
-  }
-  auto inside = [&](const double* x, const int* lo, const int* hi) {
-    for (int d = 0; d < D; ++d) {
-      const int c = cell_on(w, x[d], d);
-      if (c < lo[d] || c > hi[d]) return false;
-    }
-    return true;
-  };
-  for (size_t i = 0; i < w.n_fluid(); ++i) {
-    const double* x = &w.fluid_pos[i * size_t(D)];
-    if (!inside(x, own_lo, own_hi)) continue;
-    s.fluid_pos.insert(s.fluid_pos.end(), x, x + D);
-    if (!w.fluid_vel.empty())
-      s.fluid_vel.insert(s.fluid_vel.end(), &w.fluid_vel[i * size_t(D)], &w.fluid_vel[i * size_t(D)] + D);
-    s.fluid_id.push_back(w.fluid_id.empty() ? uint32_t(i) : w.fluid_id[i]);
-  }
-  if (!w.fluid_vel.empty() && s.fluid_vel.empty()) s.fluid_vel.clear();
-  for (size_t i = 0; i < w.n_boundary(); ++i) {
-    const double* x = &w.boundary_pos[i * size_t(D)];
-    if (!inside(x, held_lo, held_hi)) continue;
-    s.boundary_pos.insert(s.boundary_pos.end(), x, x + D);
-    s.boundary_id.push_back(w.boundary_id.empty() ? uint32_t(w.n_fluid() + i) : w.boundary_id[i]);
-  }
   return s;
 }
 
 SolverSetup MpiGroup::local_setup(const SolverSetup& whole) {
   whole_ = whole;
-  std::vector<double> slabs[3];
-  particle_slabs(whole, whole.fluid_pos, whole.dim, slabs);
-  dec_ = decompose(whole.dim, whole.ncell, slabs, comm_.size());
+  dec_ = initial_decomposition(whole, comm_.size());
   exchange_ = std::make_unique<HaloExchange>(comm_, dec_);
   return share(dec_);
 }

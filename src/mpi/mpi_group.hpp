@@ -51,8 +51,4 @@ class MpiGroup final : public RunGroup {
   double imbalance_first_ = 1, imbalance_last_ = 1;
 };
 
-// The particles per cell slab of every axis of the whole run's grid, of the positions `pos`
-// (`stride` values per particle: the dimension for a setup's, 3 for a snapshot's).
-void particle_slabs(const SolverSetup& whole, const std::vector<double>& pos, int stride, std::vector<double> slabs[3]);
-
 }  // namespace gridsph::mpi
