@@ -42,12 +42,43 @@ if(TARGET gridsph_cuda_emu)
                        PROPERTIES TIMEOUT 900 LABELS emulated ENVIRONMENT GRIDSPH_EMU_PROTECT=0)
 endif()
 
+# The gridsph program itself with its CUDA backend on the emulated device: the MPI tests run
+# `mpirun -np 2 gridsph_emulated run --backend cuda`, the GPU ranks' path (halo selection and
+# packing on the device, staging through pinned memory). A test program, never installed.
+if(TARGET gridsph_cuda_emu AND GRIDSPH_MPI)
+  add_executable(gridsph_emulated ${GRIDSPH_APP_SOURCES})
+  target_link_libraries(gridsph_emulated PRIVATE gridsph_lib gridsph_cuda_emu gridsph_mpi CLI11::CLI11)
+  if(GRIDSPH_VIEW)
+    target_link_libraries(gridsph_emulated PRIVATE gridsph_view)
+    target_compile_definitions(gridsph_emulated PRIVATE GRIDSPH_HAVE_VIEW=1)
+  endif()
+  gridsph_warnings(gridsph_emulated)
+endif()
+
 # Python tests (tests/**/test_*.py) run with Debian's python3, which has python3-vtk9 and
 # matplotlib; each gets the program's path in GRIDSPH_BIN.
 file(GLOB_RECURSE GRIDSPH_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+list(FILTER GRIDSPH_PY_TESTS EXCLUDE REGEX "/mpi/[^/]*\\.py$")  # below, with mpirun
 foreach(py ${GRIDSPH_PY_TESTS})
   get_filename_component(name ${py} NAME_WE)
   add_test(NAME py.${name} COMMAND /usr/bin/python3 ${py})
   set_tests_properties(py.${name} PROPERTIES TIMEOUT 900
     ENVIRONMENT "GRIDSPH_BIN=$<TARGET_FILE:gridsph>;GRIDSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# MPI tests (tests/mpi/test_*.py): mpirun -np 1..4 --oversubscribe, one OpenMP thread per rank.
+# OpenMPI refuses to run as root unless told (CI runs as root).
+if(GRIDSPH_MPI)
+  file(GLOB GRIDSPH_MPI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.py)
+  set(_mpi_env "GRIDSPH_BIN=$<TARGET_FILE:gridsph>" "GRIDSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      "MPIEXEC=${MPIEXEC_EXECUTABLE}" "OMP_NUM_THREADS=1"
+      "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" "OMPI_MCA_rmaps_base_oversubscribe=1")
+  if(TARGET gridsph_emulated)
+    list(APPEND _mpi_env "GRIDSPH_EMULATED_BIN=$<TARGET_FILE:gridsph_emulated>")
+  endif()
+  foreach(py ${GRIDSPH_MPI_TESTS})
+    get_filename_component(name ${py} NAME_WE)
+    add_test(NAME mpi.${name} COMMAND /usr/bin/python3 ${py})
+    set_tests_properties(mpi.${name} PROPERTIES TIMEOUT 1200 LABELS mpi RUN_SERIAL TRUE ENVIRONMENT "${_mpi_env}")
+  endforeach()
+endif()

@@ -1,0 +1,295 @@
+#!/usr/bin/python3
+"""A case decomposed over MPI processes gives the single process's results.
+
+`mpirun -np N gridsph run` on 1, 2, 3 and 4 ranks (oversubscribed on CI's two cores, one OpenMP
+thread each) against a plain run of the same case:
+- every particle's position, velocity and density after a fixed number of steps: bit-identical
+  in every mode, 2D and 3D (the sums run in an order fixed by cell and particle, and every chunk
+  of a pair loop is the same code wherever its row lies in the arrays); the requirement is RMS/dx
+  <= 1e-12 in double, and the test reports both;
+- the gauges (reduced over ranks) agree to rounding;
+- a long run with load balancing: no particle lost or duplicated by migration (every frame's id
+  set and count), and still bit-identical at the end;
+- halo neighbour sets: after one step the density of every particle, a sum of W over all of its
+  neighbours within the kernel's support (W > 0 there), is the serial one to the bit, so no rank
+  misses or doubles a neighbour across a cut;
+- a rerun on the same rank count is bit-identical; a checkpoint written on 2 ranks resumes on 3
+  (and one written by 1 process on 2);
+- SIGTERM to mpirun: every rank stops after its step, one checkpoint, every rank exits 130 (mpirun
+  reports its own status), and the resumed run ends where an uninterrupted one does;
+- the parallel frame (.pvtp) reads back with vtkXMLPPolyDataReader with all particles in it;
+- the CUDA backend's own code on 2 ranks (the emulated device): the GPU path's halo selection
+  and packing, against the CPU.
+Environment (set by ctest): GRIDSPH_BIN, MPIEXEC, GRIDSPH_EMULATED_BIN (optional: the program
+linked with the emulated device). Prints 'N passed, M failed'.
+"""
+import csv
+import glob
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+
+import numpy as np
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+
+BIN = os.environ.get("GRIDSPH_BIN", "build/gridsph")
+EMU = os.environ.get("GRIDSPH_EMULATED_BIN", "")
+SRC = os.environ.get("GRIDSPH_SOURCE_DIR", ".")
+MPIEXEC = os.environ.get("MPIEXEC", "mpirun") or "mpirun"
+TMP = tempfile.mkdtemp(prefix="gridsph_mpi_")
+CASE3D = os.path.join(SRC, "cases", "dam_break_3d.toml")
+DX2D = 0.0017859375
+
+
+def env():
+    e = dict(os.environ)
+    e.setdefault("OMP_NUM_THREADS", "1")
+    e.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    e.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    e["GRIDSPH_EMU_PROTECT"] = "0"  # the emulated device's long runs: no page protection per launch
+    return e
+
+
+def mpirun(np_, args, binary=BIN, **kw):
+    cmd = [MPIEXEC, "--oversubscribe", "-np", str(np_), binary] + args
+    return subprocess.run(cmd, capture_output=True, text=True, env=env(), **kw)
+
+
+def serial(args, binary=BIN):
+    return subprocess.run([binary] + args, capture_output=True, text=True, env=env())
+
+
+def run_case(np_, out, extra, binary=BIN):
+    """A run into `out` on np_ ranks (0: a plain process, no mpirun)."""
+    args = ["run", "--out", out, "--overwrite", "--quiet", "--threads", "1"] + extra
+    r = serial(args, binary) if np_ == 0 else mpirun(np_, args, binary)
+    ok = (0, 130) if "--max-steps" in extra else (0,)  # --max-steps stops as an interruption does
+    assert r.returncode in ok, (np_, r.returncode, r.stdout[-2000:], r.stderr[-2000:])
+    return out
+
+
+def last_frame(out):
+    files = sorted(glob.glob(os.path.join(out, "frames", "last_step_*.pvtp")))
+    files = files or sorted(glob.glob(os.path.join(out, "frames", "last_step_*.vtp")))
+    assert files, f"no last_step frame in {out}"
+    return files[-1]
+
+
+def load(path):
+    r = vtk.vtkXMLPPolyDataReader() if path.endswith(".pvtp") else vtk.vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    o = r.GetOutput()
+    pd = o.GetPointData()
+    ids = vtk_to_numpy(pd.GetArray("id"))
+    order = np.argsort(ids, kind="stable")
+    return {"n": o.GetNumberOfPoints(), "id": ids[order],
+            "pos": vtk_to_numpy(o.GetPoints().GetData())[order],
+            "vel": vtk_to_numpy(pd.GetArray("velocity"))[order],
+            "rho": vtk_to_numpy(pd.GetArray("density"))[order]}
+
+
+def agreement(a_out, b_out, dx):
+    """(bit-identical?, RMS position difference / dx) of two runs' last frames."""
+    a, b = load(last_frame(a_out)), load(last_frame(b_out))
+    assert a["n"] == b["n"], (a["n"], b["n"])
+    assert (a["id"] == b["id"]).all(), "the id sets differ"
+    same = all((a[k] == b[k]).all() for k in ("pos", "vel", "rho"))
+    d = (a["pos"].astype(np.float64) - b["pos"].astype(np.float64))
+    rms = float(np.sqrt((d * d).sum(axis=1).mean())) / dx
+    return same, rms
+
+
+def gauges(out):
+    return list(csv.DictReader(open(os.path.join(out, "gauges.csv"))))
+
+
+def check_gauges_agree(a_out, b_out):
+    ga, gb = gauges(a_out), gauges(b_out)
+    assert len(ga) == len(gb) and len(ga) > 0, (len(ga), len(gb))
+    assert list(ga[0].keys()) == list(gb[0].keys()), "gauges.csv columns differ"
+    worst = 0.0
+    for ra, rb in zip(ga, gb):
+        for k in ra:
+            x, y = float(ra[k]), float(rb[k])
+            if x != y:
+                worst = max(worst, abs(x - y) / max(abs(x), abs(y), 1e-300))
+    assert worst <= 1e-12, f"gauges differ by {worst:.3g} (relative)"
+    return worst
+
+
+# ---- agreement with one process ---------------------------------------------------------------
+
+STEPS_2D = ["--max-steps", "200"]
+
+
+def test_2d_every_mode_agrees_on_1_to_4_ranks():
+    report = []
+    for mode in ("double", "grid", "gridf", "single"):
+        ref = run_case(0, os.path.join(TMP, f"s2_{mode}"), ["-p", mode] + STEPS_2D)
+        for n in (1, 2, 3, 4) if mode == "double" else (3,):
+            out = run_case(n, os.path.join(TMP, f"p2_{mode}_{n}"), ["-p", mode] + STEPS_2D)
+            same, rms = agreement(ref, out, DX2D)
+            g = check_gauges_agree(ref, out)
+            report.append(f"{mode} {n} ranks: rms/dx {rms:.3g}, bit-identical {same}, gauges {g:.3g}")
+            assert rms <= 1e-12, report[-1]
+            assert same, report[-1]
+    print("  " + "\n  ".join(report))
+
+
+def test_3d_agrees_on_2_and_4_ranks():
+    dx = 0.003571875
+    for mode in ("double", "gridf"):
+        ref = run_case(0, os.path.join(TMP, f"s3_{mode}"), [CASE3D, "-p", mode, "--max-steps", "30"])
+        for n in (2, 4) if mode == "double" else (3,):
+            out = run_case(n, os.path.join(TMP, f"p3_{mode}_{n}"), [CASE3D, "-p", mode, "--max-steps", "30"])
+            same, rms = agreement(ref, out, dx)
+            print(f"  3D {mode} {n} ranks: rms/dx {rms:.3g}, bit-identical {same}")
+            assert rms <= 1e-12 and same, (mode, n, rms)
+            check_gauges_agree(ref, out)
+
+
+def test_halo_neighbour_sets_after_one_step():
+    ref = run_case(0, os.path.join(TMP, "s_one"), ["--max-steps", "1"])
+    for n in (2, 4):
+        out = run_case(n, os.path.join(TMP, f"p_one_{n}"), ["--max-steps", "1"])
+        a, b = load(last_frame(ref)), load(last_frame(out))
+        assert (a["rho"] == b["rho"]).all(), f"{n} ranks: densities differ after one step"
+
+
+def test_long_run_with_rebalancing_conserves_particles():
+    extra = ["--t-end", "0.08", "--set", "time.output_interval=0.01", "--set", "time.frame_every=1"]
+    ref = run_case(0, os.path.join(TMP, "s_long"), extra)
+    out = run_case(3, os.path.join(TMP, "p_long"), extra)
+    info = json.load(open(os.path.join(out, "run.json")))
+    par = info["parallel"]
+    assert par["ranks"] == 3 and par["rebalances"] >= 1, par
+    assert len(par["per_rank"]) == 3 and all(r["halo_particles_per_step"] > 0 for r in par["per_rank"]), par
+    n_all = info["particles"]["fluid"] + info["particles"]["boundary"]
+    frames = sorted(glob.glob(os.path.join(out, "frames", "frame_*.pvtp")))
+    assert len(frames) == 9, len(frames)  # t = 0, 0.01, ..., 0.08
+    first = None
+    for f in frames:
+        d = load(f)
+        assert d["n"] == n_all, (f, d["n"], n_all)  # vtkXMLPPolyDataReader: every piece, all particles
+        assert len(np.unique(d["id"])) == d["n"], f"{f}: an id appears twice"
+        first = d["id"] if first is None else first
+        assert (d["id"] == first).all(), f"{f}: the id set changed"
+    a = load(os.path.join(ref, "frames", os.path.basename(frames[-1]).replace(".pvtp", ".vtp")))
+    b = load(frames[-1])
+    assert all((a[k] == b[k]).all() for k in ("pos", "vel", "rho")), "the last frames differ"
+    check_gauges_agree(ref, out)
+    print(f"  3 ranks to t = 0.08 s: {par['rebalances']} rebalances, {par['decomposition']}")
+
+
+def test_rerun_on_same_rank_count_is_bit_identical():
+    a = run_case(3, os.path.join(TMP, "rerun_a"), ["-p", "grid"] + STEPS_2D)
+    b = run_case(3, os.path.join(TMP, "rerun_b"), ["-p", "grid"] + STEPS_2D)
+    pa = sorted(glob.glob(os.path.join(a, "frames", "last_step_*_p*.vtp")))
+    pb = sorted(glob.glob(os.path.join(b, "frames", "last_step_*_p*.vtp")))
+    assert len(pa) == 3 and len(pb) == 3
+    for x, y in zip(pa, pb):
+        assert open(x, "rb").read() == open(y, "rb").read(), (x, y)
+    assert open(os.path.join(a, "gauges.csv")).read() == open(os.path.join(b, "gauges.csv")).read()
+
+
+def test_resume_on_another_rank_count():
+    ref = run_case(0, os.path.join(TMP, "s_res"), ["--max-steps", "300"])
+    part = run_case(2, os.path.join(TMP, "p_res"), ["--max-steps", "150"])
+    r = mpirun(3, ["run", "--resume", part, "--quiet", "--threads", "1", "--max-steps", "150"])
+    assert r.returncode == 130, r.stderr[-2000:]
+    same, rms = agreement(ref, part, DX2D)
+    assert same, f"2 -> 3 ranks: rms/dx {rms:.3g}"
+    # and a single process's checkpoint on 2 ranks
+    part1 = run_case(0, os.path.join(TMP, "s_res1"), ["--max-steps", "150"])
+    r = mpirun(2, ["run", "--resume", part1, "--quiet", "--threads", "1", "--max-steps", "150"])
+    assert r.returncode == 130, r.stderr[-2000:]
+    same, rms = agreement(ref, part1, DX2D)
+    assert same, f"1 -> 2 ranks: rms/dx {rms:.3g}"
+
+
+def test_sigterm_stops_all_ranks_with_one_checkpoint():
+    extra = ["--t-end", "0.1", "--set", "time.output_interval=0.01", "--set", "time.frame_every=1"]
+    ref = run_case(0, os.path.join(TMP, "s_term"), extra)
+    out = os.path.join(TMP, "p_term")
+    cmd = [MPIEXEC, "--oversubscribe", "-np", "2", BIN, "run", "--out", out, "--overwrite", "--quiet",
+           "--threads", "1"] + extra
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env())
+    deadline = time.time() + 60
+    while time.time() < deadline and len(gauges_rows(out)) < 3:
+        time.sleep(0.05)
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=120)
+    # Every rank exits 130 after its checkpoint; OpenMPI's mpirun, itself signalled, then reports
+    # its own status 1 for the job (MPICH passes 130 through): either is the interruption here.
+    assert p.returncode in (130, 1), (p.returncode, err[-2000:])
+    assert "interrupted at step" in err and "resume with" in err, err[-2000:]
+    info = json.load(open(os.path.join(out, "run.json")))
+    assert info["status"] == "interrupted", info["status"]
+    r = mpirun(2, ["run", "--resume", out, "--quiet", "--threads", "1"])
+    assert r.returncode == 0, r.stderr[-2000:]
+    a = load(os.path.join(ref, "frames", "frame_000010.vtp"))
+    b = load(os.path.join(out, "frames", "frame_000010.pvtp"))
+    assert all((a[k] == b[k]).all() for k in ("pos", "vel", "rho")), "the resumed run ends elsewhere"
+    check_gauges_agree(ref, out)
+
+
+def gauges_rows(out):
+    try:
+        return open(os.path.join(out, "gauges.csv")).read().splitlines()[1:]
+    except OSError:
+        return []
+
+
+def test_cuda_backend_on_two_ranks_emulated_device():
+    assert EMU and os.path.exists(EMU), "GRIDSPH_EMULATED_BIN is not set: the build has no emulated device"
+    for mode in ("double", "grid"):
+        cpu = run_case(0, os.path.join(TMP, f"cpu_{mode}"), ["-p", mode, "--max-steps", "100"])
+        one = run_case(0, os.path.join(TMP, f"cuda1_{mode}"), ["-p", mode, "-b", "cuda", "--max-steps", "100"], EMU)
+        two = run_case(2, os.path.join(TMP, f"cuda2_{mode}"), ["-p", mode, "-b", "cuda", "--max-steps", "100"], EMU)
+        info = json.load(open(os.path.join(two, "run.json")))
+        assert info["backend"] == "cuda" and info["parallel"]["ranks"] == 2, info.get("parallel")
+        same12, rms12 = agreement(one, two, DX2D)
+        same_cpu, rms_cpu = agreement(cpu, two, DX2D)
+        print(f"  cuda (emulated) {mode}, 2 ranks: vs 1 rank rms/dx {rms12:.3g} (bit-identical {same12}), "
+              f"vs cpu rms/dx {rms_cpu:.3g}")
+        assert same12, f"{mode}: 2 ranks differ from 1 on the device path: {rms12:.3g}"
+        limit = 1e-12 if mode == "double" else 1e-4
+        assert rms_cpu <= limit, (mode, rms_cpu)
+
+
+def test_a_grid_too_small_for_the_ranks_is_refused():
+    # dx = 0.03 m: 6 x 9 search cells, and no way to give 5 blocks two cells each
+    coarse = ["--set", "resolution.dx=0.03", "--set", "tank.layers=1", "--set", "domain.min=[-0.1,-0.1]",
+              "--set", "domain.max=[0.35,0.6]"]
+    r = serial(["check", "--ranks", "5"] + coarse)
+    assert r.returncode == 2 and "--ranks" in r.stderr and "cannot split" in r.stderr, (r.returncode, r.stderr)
+    r = mpirun(5, ["run", "--out", os.path.join(TMP, "refused"), "--quiet"] + coarse)
+    assert r.returncode == 2 and "cannot split" in r.stderr, (r.returncode, r.stderr[-2000:])
+    assert r.stderr.count("cannot split") == 1, "one message, from the root"
+    assert not os.path.exists(os.path.join(TMP, "refused", "run.json"))
+
+
+if __name__ == "__main__":
+    names = [n for n in sorted(globals()) if n.startswith("test_")]
+    if len(sys.argv) > 1:
+        names = [n for n in names if any(a in n for a in sys.argv[1:])]
+    passed = failed = 0
+    for name in names:
+        t0 = time.time()
+        try:
+            globals()[name]()
+            passed += 1
+            print(f"ok   {name} ({time.time() - t0:.1f} s)", flush=True)
+        except Exception:
+            failed += 1
+            print(f"FAIL {name} ({time.time() - t0:.1f} s)", flush=True)
+            traceback.print_exc()
+    print(f"{passed} passed, {failed} failed")
+    sys.exit(1 if failed else 0)
