@@ -44,10 +44,14 @@ endif()
 
 # The gridsph program itself with its CUDA backend on the emulated device: the MPI tests run
 # `mpirun -np 2 gridsph_emulated run --backend cuda`, the GPU ranks' path (halo selection and
-# packing on the device, staging through pinned memory). A test program, never installed.
-if(TARGET gridsph_cuda_emu AND GRIDSPH_MPI)
+# packing on the device, staging through pinned memory), and the view tests its live view through
+# the host. A test program, never installed.
+if(TARGET gridsph_cuda_emu)
   add_executable(gridsph_emulated ${GRIDSPH_APP_SOURCES})
-  target_link_libraries(gridsph_emulated PRIVATE gridsph_lib gridsph_cuda_emu gridsph_mpi CLI11::CLI11)
+  target_link_libraries(gridsph_emulated PRIVATE gridsph_lib gridsph_cuda_emu CLI11::CLI11)
+  if(GRIDSPH_MPI)
+    target_link_libraries(gridsph_emulated PRIVATE gridsph_mpi)
+  endif()
   if(GRIDSPH_VIEW)
     target_link_libraries(gridsph_emulated PRIVATE gridsph_view)
     target_compile_definitions(gridsph_emulated PRIVATE GRIDSPH_HAVE_VIEW=1)
@@ -62,8 +66,11 @@ list(FILTER GRIDSPH_PY_TESTS EXCLUDE REGEX "/mpi/[^/]*\\.py$")  # below, with mp
 foreach(py ${GRIDSPH_PY_TESTS})
   get_filename_component(name ${py} NAME_WE)
   add_test(NAME py.${name} COMMAND /usr/bin/python3 ${py})
-  set_tests_properties(py.${name} PROPERTIES TIMEOUT 900
-    ENVIRONMENT "GRIDSPH_BIN=$<TARGET_FILE:gridsph>;GRIDSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set(_py_env "GRIDSPH_BIN=$<TARGET_FILE:gridsph>" "GRIDSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(TARGET gridsph_emulated)
+    list(APPEND _py_env "GRIDSPH_EMULATED_BIN=$<TARGET_FILE:gridsph_emulated>")
+  endif()
+  set_tests_properties(py.${name} PROPERTIES TIMEOUT 900 ENVIRONMENT "${_py_env}")
 endforeach()
 
 # MPI tests (tests/mpi/test_*.py): mpirun -np 1..4 --oversubscribe, one OpenMP thread per rank.

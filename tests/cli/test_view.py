@@ -35,6 +35,7 @@ import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
 BIN = os.environ.get("GRIDSPH_BIN", "build/gridsph")
+EMU = os.environ.get("GRIDSPH_EMULATED_BIN", "")  # the program on the emulated CUDA device
 SRC = os.environ.get("GRIDSPH_SOURCE_DIR", ".")
 TMP = tempfile.mkdtemp(prefix="gridsph_view_")
 A = 0.05715            # the dam break's length scale [m]
@@ -261,6 +262,33 @@ def test_gauges_bit_identical_with_and_without_view():
     assert fa == sorted(os.listdir(os.path.join(viewed, "frames"))) and len(fa) == 9, fa
     for f in fa:
         assert filecmp.cmp(os.path.join(plain, "frames", f), os.path.join(viewed, "frames", f), shallow=False), f
+
+
+def test_cuda_backend_view_through_the_host_emulated_device():
+    # The CUDA backend's snapshots reach the window through the host (no CUDA-OpenGL interop in
+    # this build): the live view of a run on the emulated device, and the same gauges without it.
+    fail_if_no_view()
+    assert EMU and os.path.exists(EMU), "GRIDSPH_EMULATED_BIN is not set: the build has no emulated device"
+    env0 = dict(os.environ, GRIDSPH_EMU_PROTECT="0")
+    plain = os.path.join(TMP, "cuda_plain")
+    viewed = os.path.join(TMP, "cuda_viewed")
+    shot = os.path.join(TMP, "cuda_live.png")
+    cuda = ["--backend", "cuda", "--set", "time.t_end=0.01"] + SHORT[2:]
+    r = subprocess.run([EMU, "run", "--out", plain] + cuda, capture_output=True, text=True, env=env0, timeout=600)
+    assert r.returncode == 0, r.stderr
+    with xvfb() as env:
+        env = dict(env, GRIDSPH_EMU_PROTECT="0")
+        r = subprocess.run([EMU, "run", "--view", "--view-screenshot", shot, "--out", viewed] + cuda,
+                           capture_output=True, text=True, env=env, timeout=600)
+    assert r.returncode == 0, (r.returncode, r.stderr)
+    assert json.load(open(os.path.join(viewed, "run.json")))["backend"] == "cuda"
+    assert filecmp.cmp(os.path.join(plain, "gauges.csv"), os.path.join(viewed, "gauges.csv"), shallow=False), \
+        "gauges.csv differs with --view on the CUDA backend"
+    img = read_png(shot)
+    first = read_frame(os.path.join(viewed, "frames", "frame_000000.vtp"))
+    col, row, sc, wp = framing(first["pos"], img.shape[1], img.shape[0])
+    water = img[int(math.ceil(row(2 * A - 2 * DX))):int(row(2 * DX)), int(math.ceil(col(2 * DX))):int(col(A - 2 * DX))]
+    assert water.size > 1000 * 3 and coloured(water).mean() > 0.99, "the water column is not drawn"
 
 
 def test_compare_folder_coloured_by_distance():
