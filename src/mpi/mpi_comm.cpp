@@ -4,6 +4,10 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#if __has_include(<mpi-ext.h>)
+#include <mpi-ext.h>  // Open MPI's extensions: MPIX_CUDA_AWARE_SUPPORT, MPIX_Query_cuda_support
+#endif
+
 namespace gridsph::mpi {
 
 namespace {
@@ -103,6 +107,14 @@ int local_rank(const Comm& c) {
   MPI_Comm_rank(node, &r);
   MPI_Comm_free(&node);
   return r;
+}
+
+bool cuda_aware_mpi() {
+#if defined(MPIX_CUDA_AWARE_SUPPORT) && MPIX_CUDA_AWARE_SUPPORT
+  return MPIX_Query_cuda_support() == 1;
+#else
+  return false;  // built without the extension, or Debian's Open MPI (built without CUDA)
+#endif
 }
 
 }  // namespace gridsph::mpi

@@ -46,4 +46,10 @@ class Comm {
 // device of that number, modulo the devices it has.
 int local_rank(const Comm& c);
 
+// Whether the MPI library says at run time that it accepts device pointers (Open MPI's
+// MPIX_Query_cuda_support; false for an MPI without that extension). The GPU ranks stage their
+// halos through pinned host memory either way: the device-pointer path is not written yet (it
+// needs a CUDA-aware MPI and a GPU to be tested on), so run.json reports both facts.
+bool cuda_aware_mpi();
+
 }  // namespace gridsph::mpi

@@ -65,6 +65,8 @@ nlohmann::json MpiGroup::report() {
   for (int a = 0; a < dec_.dim; ++a) cuts.push_back(dec_.cuts[a]);
   j["cut_planes_cells"] = cuts;
   j["decomposition"] = dec_.describe();
+  j["cuda_aware_mpi"] = cuda_aware_mpi();
+  j["halo_path"] = "host";  // GPU ranks: device pack, pinned host staging, MPI on host buffers
   const auto& st = exchange_->stats();
   const std::vector<long long> ghosts = comm_.allgather(st.ghosts), migrated = comm_.allgather(st.migrated),
                                bytes = comm_.allgather(st.bytes_sent);
