@@ -30,11 +30,9 @@ class HaloExchange final : public ParticleExchange {
   void reduce(ForceSummary& r) override;
 
   // Totals of this process since the start, for run.json and bench.
-  struct Stats {
-    long long steps = 0, migrated = 0, ghosts = 0, bytes_sent = 0;
-    double seconds = 0;
-  };
+  using Stats = ExchangeTotals;
   const Stats& stats() const { return stats_; }
+  ExchangeTotals totals() const override { return stats_; }
   void reset_stats() { stats_ = Stats{}; }
 
  private:

@@ -12,9 +12,17 @@ struct ForceSummary {
   int non_finite = 0;     // particles with a non-finite density, acceleration or bound
 };
 
+// Counters of one process's exchange since it was made: bench takes their differences around
+// the steps it times, so a caller needs no knowledge of the implementation behind it.
+struct ExchangeTotals {
+  long long steps = 0, migrated = 0, ghosts = 0, bytes_sent = 0;
+  double seconds = 0;  // wall time in the exchange's calls, waiting for neighbours included
+};
+
 class ParticleExchange {
  public:
   virtual ~ParticleExchange() = default;
+  virtual ExchangeTotals totals() const = 0;
   // Before the sort: particles that left this process's block go to their new owners; the
   // ghosts of the last step are dropped and this step's arrive (positions and ids).
   virtual void exchange_particles(HaloStore& s) = 0;
