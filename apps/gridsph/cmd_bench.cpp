@@ -8,6 +8,7 @@
 #include "case/input_error.hpp"
 #include "commands.hpp"
 #include "option_checks.hpp"
+#include "parallel.hpp"
 #include "model/precision_names.hpp"
 #include "run/bench_runner.hpp"
 
@@ -81,7 +82,11 @@ void add_bench_command(CLI::App& app) {
       cfg = sc.cfg;
       builds = sc.builds;
     }
-    const auto results = run_bench(cfg, opt);
+    // Under mpirun every rank runs this (the case and its scaling are the same everywhere) and
+    // times its share; the root prints the totals and the per-rank table.
+    RunGroup& group = run_group();
+    const auto results = run_bench(cfg, opt, group);
+    if (!group.root()) return;
     if (a->particles)
       fmt::print("requested   {:.0f} particles: dx scaled from the case's in {} particle builds\n", *a->particles,
                  builds);

@@ -13,6 +13,7 @@
 #include "case/case_limits.hpp"
 #include "case/case_reader.hpp"
 #include "case/particle_builder.hpp"
+#include "particles/particle_exchange.hpp"
 
 namespace gridsph {
 
@@ -32,7 +33,31 @@ struct Lane {
   std::unique_ptr<Solver> solver;
   double dt_prev = 0, dt_first = 0, t = 0, seconds = 0;
   int steps = 0;
+  ExchangeTotals ex;  // the exchange's counters over this mode's timed steps only
 };
+
+void add_delta(ExchangeTotals& acc, const ExchangeTotals& a, const ExchangeTotals& b) {
+  acc.steps += b.steps - a.steps;
+  acc.migrated += b.migrated - a.migrated;
+  acc.ghosts += b.ghosts - a.ghosts;
+  acc.bytes_sent += b.bytes_sent - a.bytes_sent;
+  acc.seconds += b.seconds - a.seconds;
+}
+
+RankFigures rank_figures(const Lane& l, int rank) {
+  RankFigures f;
+  f.rank = rank;
+  f.n_fluid = l.solver->n_fluid();
+  f.n_boundary = l.solver->n_boundary();
+  f.steps = l.steps;
+  f.seconds = l.seconds;
+  f.exchange_seconds = l.ex.seconds;
+  const double n = double(std::max<long long>(l.ex.steps, 1));
+  f.ghosts_per_step = double(l.ex.ghosts) / n;
+  f.migrated_per_step = double(l.ex.migrated) / n;
+  f.bytes_sent_per_step = double(l.ex.bytes_sent) / n;
+  return f;
+}
 
 void step(Lane& l, const CaseConfig& cfg) {
   const double dt_stable = l.solver->begin_step(l.dt_prev);
@@ -44,6 +69,36 @@ void step(Lane& l, const CaseConfig& cfg) {
   l.solver->end_step(dt);
   l.dt_prev = dt;
   l.t += dt;
+}
+
+// The totals of a decomposed bench: the whole case's particles, the slowest rank's time and
+// phases; on the root also each rank's figures.
+void gather_ranks(RunGroup& group, const std::vector<Lane>& lanes, const SolverSetup& whole,
+                  std::vector<BenchResult>& out) {
+  const std::string decomposition = group.report().value("decomposition", std::string());  // collective
+  std::vector<RankFigures> mine;
+  for (const auto& l : lanes) mine.push_back(rank_figures(l, group.rank()));
+  const auto all = gather_rank_figures(group, mine);
+  using Op = RunGroup::Op;
+  for (size_t m = 0; m < out.size(); ++m) {
+    BenchResult& r = out[m];
+    const std::vector<double> v = group.reduce(
+        {double(r.n_fluid), r.seconds, r.phases.search, r.phases.density, r.phases.forces, r.phases.integrate},
+        {Op::sum, Op::max, Op::max, Op::max, Op::max, Op::max});
+    r.n_fluid = size_t(v[0]);
+    r.n_boundary = whole.n_boundary();  // the ranks' held boundary overlaps in the halo
+    r.seconds = v[1];
+    r.phases.search = v[2];
+    r.phases.density = v[3];
+    r.phases.forces = v[4];
+    r.phases.integrate = v[5];
+    r.ranks_count = group.size();
+    r.decomposition = decomposition;
+    if (m < all.size()) {
+      r.ranks = all[m];
+      r.imbalance = imbalance_of(r.ranks);
+    }
+  }
 }
 
 }  // namespace
@@ -87,7 +142,12 @@ ScaledCase scale_case_to_particles(const CaseLoader& load, double target, double
   return r;
 }
 
-std::vector<BenchResult> run_bench(const CaseConfig& cfg_in, const BenchOptions& opt) {
+std::vector<BenchResult> run_bench(const CaseConfig& cfg, const BenchOptions& opt) {
+  SingleProcess single;
+  return run_bench(cfg, opt, single);
+}
+
+std::vector<BenchResult> run_bench(const CaseConfig& cfg_in, const BenchOptions& opt, RunGroup& group) {
   CaseConfig cfg = cfg_in;
   if (!opt.backend.empty()) cfg.run.backend = opt.backend;
   if (opt.threads >= 0) cfg.run.threads = opt.threads;
@@ -96,13 +156,20 @@ std::vector<BenchResult> run_bench(const CaseConfig& cfg_in, const BenchOptions&
   if (modes.empty()) modes.push_back(cfg.run.precision);
   for (const auto& m : modes) check_mode_represents_case(cfg, m);
 
-  const SolverSetup setup = build_setup(cfg);
-  const double n_all = double(setup.n_fluid() + setup.n_boundary());
+  const SolverSetup whole = build_setup(cfg);
+  // Once: a second local_setup would replace the exchange the solvers hold.
+  const SolverSetup setup = group.local_setup(whole);
+  ParticleExchange* exchange = group.exchange();
+  // From the whole case, so that every rank takes the same number of steps.
+  const double n_all = double(whole.n_fluid() + whole.n_boundary());
   const int steps = opt.steps >= 0 ? opt.steps : default_bench_steps(n_all);
   const int warmup = opt.warmup >= 0 ? opt.warmup : default_bench_warmup(n_all);
 
   std::vector<Lane> lanes(modes.size());
-  for (size_t m = 0; m < modes.size(); ++m) lanes[m].solver = make_solver(setup, cfg.run.backend, modes[m]);
+  for (size_t m = 0; m < modes.size(); ++m) {
+    lanes[m].solver = make_solver(setup, cfg.run.backend, modes[m]);
+    lanes[m].solver->attach_exchange(exchange);  // null for one process
+  }
 
   for (auto& l : lanes) {
     for (int i = 0; i < warmup; ++i) step(l, cfg);
@@ -115,9 +182,14 @@ std::vector<BenchResult> run_bench(const CaseConfig& cfg_in, const BenchOptions&
   while (done < steps) {
     const int k = std::min(chunk, steps - done);
     for (auto& l : lanes) {
+      // All ranks start a mode's chunk together, so no rank's wait for the previous mode's last
+      // step is counted in this one.
+      group.barrier();
+      const ExchangeTotals e0 = exchange ? exchange->totals() : ExchangeTotals{};
       const auto c0 = Clock::now();
       for (int i = 0; i < k; ++i) step(l, cfg);
       l.seconds += std::chrono::duration<double>(Clock::now() - c0).count();
+      if (exchange) add_delta(l.ex, e0, exchange->totals());
       l.steps += k;
     }
     done += k;
@@ -144,6 +216,7 @@ std::vector<BenchResult> run_bench(const CaseConfig& cfg_in, const BenchOptions&
     r.bytes_per_particle = l.solver->bytes_per_particle();
     out.push_back(r);
   }
+  if (group.size() > 1) gather_ranks(group, lanes, whole, out);
   return out;
 }
 
@@ -172,6 +245,13 @@ nlohmann::json bench_json(const BenchResult& r) {
   j["h"] = r.h;
   j["h_factor"] = r.h_factor;
   j["sim_time"] = r.sim_time;
+  if (r.ranks_count > 1) {  // only under mpirun: a one-process bench's JSON is as it was
+    j["ranks_count"] = r.ranks_count;
+    j["decomposition"] = r.decomposition;
+    j["fixed_decomposition"] = true;
+    j["ranks"] = ranks_json(r.ranks);
+    j["imbalance"] = imbalance_json(r.imbalance);
+  }
   return j;
 }
 
@@ -193,6 +273,11 @@ nlohmann::json bench_json_all(const std::vector<BenchResult>& rs) {
   j["dx"] = f.dx;
   j["h"] = f.h;
   j["h_factor"] = f.h_factor;
+  if (f.ranks_count > 1) {  // each mode's "ranks" and "imbalance" are in its object
+    j["ranks_count"] = f.ranks_count;
+    j["decomposition"] = f.decomposition;
+    j["fixed_decomposition"] = true;
+  }
   j["modes"] = nlohmann::json::array();
   for (const auto& r : rs) j["modes"].push_back(bench_json(r));
   auto ratios = [&](const std::string& base) {
@@ -225,6 +310,12 @@ std::string format_bench(const BenchResult& r) {
                    r.phases.forces, share(r.phases.forces), r.phases.integrate, share(r.phases.integrate));
   s += fmt::format("memory      {:.1f} bytes per particle, {:.1f} MiB\n", r.bytes_per_particle,
                    r.bytes_per_particle * double(r.particles()) / (1024.0 * 1024.0));
+  if (r.ranks_count > 1) {
+    s += fmt::format("ranks       {} processes, {}; fixed decomposition (no rebalancing while timed); totals over "
+                     "all ranks, time and phases of the slowest rank\n",
+                     r.ranks_count, r.decomposition);
+    s += format_ranks(r.ranks, r.imbalance);
+  }
   return s;
 }
 

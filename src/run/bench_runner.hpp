@@ -11,7 +11,9 @@
 
 #include "case/case_reader.hpp"
 #include "model/case_config.hpp"
+#include "model/run_group.hpp"
 #include "model/solver.hpp"
+#include "run/bench_ranks.hpp"
 #include "run/make_solver.hpp"
 
 namespace gridsph {
@@ -52,6 +54,13 @@ struct BenchResult {
   double sim_time = 0;    // simulated time the K steps covered [s]
   PhaseTimes phases;      // per phase over the K steps
   double bytes_per_particle = 0;
+  // Under mpirun (ranks_count > 1): the counts above are the whole case's, `seconds` and the
+  // phases the slowest rank's, so the throughput is global particles x steps / that time. The
+  // per-rank figures and the imbalance are filled on the root only.
+  int ranks_count = 1;
+  std::string decomposition;
+  std::vector<RankFigures> ranks;
+  BenchImbalance imbalance;
 
   size_t particles() const { return n_fluid + n_boundary; }
   double steps_per_s() const { return seconds > 0 ? steps / seconds : 0; }
@@ -65,6 +74,10 @@ struct BenchResult {
 // a few steps per mode, so that the machine's load drifts over all modes alike.
 // Throws SolverError if a run fails, BackendUnavailable / std::invalid_argument as make_solver.
 std::vector<BenchResult> run_bench(const CaseConfig& cfg, const BenchOptions& opt);
+// The same on the processes of `group` (collective): each rank builds its share once
+// (group.local_setup), every mode's solver uses the group's one exchange, and the decomposition
+// stays fixed while timed (no rebalancing), so all modes time the same blocks.
+std::vector<BenchResult> run_bench(const CaseConfig& cfg, const BenchOptions& opt, RunGroup& group);
 
 // One result as the JSON object of `gridsph bench --json`.
 nlohmann::json bench_json(const BenchResult& r);
