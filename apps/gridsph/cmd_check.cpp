@@ -5,6 +5,7 @@
 
 #include "case/particle_builder.hpp"
 #include "commands.hpp"
+#include "parallel.hpp"
 #include "option_checks.hpp"
 #include "mpi/decomposition_plan.hpp"
 #include "model/solver.hpp"
@@ -66,6 +67,7 @@ void add_check_command(CLI::App& app) {
                   "Also print the decomposition a run on this many MPI processes would start with "
                   "(mpirun -np N gridsph run)");
   cmd->callback([path, sets, ranks] {
+    refuse_under_mpirun("check");
     check_at_least("--ranks", *ranks, 1);
     const CaseConfig cfg = load_case(*path, *sets);
     const SolverSetup setup = build_setup(cfg);

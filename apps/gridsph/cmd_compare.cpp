@@ -10,6 +10,7 @@
 
 #include "case/input_error.hpp"
 #include "commands.hpp"
+#include "parallel.hpp"
 #include "option_checks.hpp"
 #include "run/compare_run.hpp"
 #include "run/output_schedule.hpp"
@@ -123,6 +124,7 @@ void add_compare_command(CLI::App& app) {
   cmd->add_flag("--overwrite", args->overwrite, "Replace an existing compare folder");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress lines");
   cmd->callback([args, plots_flag, out_opt, resume_opt, cmd] {
+    refuse_under_mpirun("compare");
     if (args->plot_time && !(std::isfinite(*args->plot_time) && *args->plot_time >= 0))
       bad_option("--plot-time", option_text(*args->plot_time), "must be a finite time >= 0");
     CaseConfig cfg;

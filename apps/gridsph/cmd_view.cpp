@@ -6,6 +6,7 @@
 
 #include "case/input_error.hpp"
 #include "commands.hpp"
+#include "parallel.hpp"
 #ifdef GRIDSPH_HAVE_VIEW
 #include "view/replay.hpp"
 #include "view/view_error.hpp"
@@ -37,6 +38,7 @@ void add_view_command(CLI::App& app) {
   cmd->add_option("--bench-frames", args->bench_frames,
                   "With --screenshot: also time N pictures of that frame and print the frames per second");
   cmd->callback([args] {
+    refuse_under_mpirun("view");
     int w = 0, h = 0;
     char x = 0;
     if (std::sscanf(args->size.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X'))

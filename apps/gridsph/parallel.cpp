@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #if GRIDSPH_HAVE_MPI
 #include "mpi/mpi_comm.hpp"
@@ -42,6 +44,13 @@ void start_parallel(int& argc, char**& argv) {
   (void)argc;
   (void)argv;
 #endif
+}
+
+void refuse_under_mpirun(const char* command) {
+  if (!is_parallel()) return;
+  throw std::invalid_argument(std::string("gridsph ") + command +
+                              " runs in one process; under mpirun only `gridsph run` and `gridsph bench` are "
+                              "decomposed");
 }
 
 void abort_all(int code) {

@@ -12,5 +12,9 @@ void start_parallel(int& argc, char**& argv);
 // A failure on one rank that the others cannot know of: stops all of them (MPI_Abort).
 [[noreturn]] void abort_all(int code);
 bool is_parallel();
+// For the commands that run in one process (check, compare, view): under mpirun with more than
+// one rank, N copies would write the same files, so they stop with std::invalid_argument (exit
+// 2 on every rank, one message from the root).
+void refuse_under_mpirun(const char* command);
 
 }  // namespace gridsph::app
