@@ -36,6 +36,20 @@ option(GRIDSPH_VIEW "Build the OpenGL live view (needs glfw3, epoxy, imgui, stb)
 find_package(MPI QUIET COMPONENTS CXX)
 option(GRIDSPH_MPI "Build the MPI domain decomposition (needs an MPI)" ${MPI_CXX_FOUND})
 
+# AddressSanitizer + UndefinedBehaviorSanitizer on every host C++ target (scripts/sanitize.sh):
+# gridsph_lib, the program, the tests, the emulated CUDA device and the backend compiled against
+# it. A test configuration: the nvcc-built backend cannot be instrumented, so it is refused.
+option(GRIDSPH_SANITIZE "Build the host C++ targets with -fsanitize=address,undefined" OFF)
+if(GRIDSPH_SANITIZE)
+  if(GRIDSPH_CUDA)
+    message(FATAL_ERROR "GRIDSPH_SANITIZE needs -DGRIDSPH_CUDA=OFF (nvcc code is not instrumented)")
+  endif()
+  set(_gridsph_sanitize -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:${_gridsph_sanitize}>")
+  add_link_options("$<$<LINK_LANGUAGE:CXX>:${_gridsph_sanitize}>")
+endif()
+message(STATUS "gridsph: sanitizers (GRIDSPH_SANITIZE) ${GRIDSPH_SANITIZE}")
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
