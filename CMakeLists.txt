@@ -82,6 +82,9 @@ add_library(gridsph_lib STATIC ${GRIDSPH_HOST_SOURCES})
 target_link_libraries(gridsph_lib PUBLIC gridsph_core OpenMP::OpenMP_CXX fmt::fmt
                       nlohmann_json::nlohmann_json PkgConfig::TOMLPP)
 target_compile_definitions(gridsph_lib PUBLIC GRIDSPH_VERSION="${PROJECT_VERSION}")
+# The CPU's pair loops without FMA contraction: their SIMD body and scalar tail then round alike,
+# so a decomposed run is bit-identical to one process (src/cpu/row_chunks.hpp; costs 4-13 %).
+set_source_files_properties(src/cpu/cpu_solver.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 gridsph_warnings(gridsph_lib)
 if(GRIDSPH_NATIVE)
   target_compile_options(gridsph_lib PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-march=native>)

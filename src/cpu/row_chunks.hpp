@@ -5,14 +5,19 @@
 //
 // A row of candidate cells is a contiguous particle range [b, e) of 12 to 24 particles in 2D, too
 // short for a plain SIMD loop (its remainder runs scalar). So the range is walked in chunks of
-// exactly W lanes, the lanes past e masked (they read particles of other cells: valid memory,
-// and at the arrays' end the last particle again). Every chunk runs the same loop body: a second
-// copy for the last chunk (a scalar tail, or a clamped one) is compiled on its own, may contract
-// a*b+c into FMAs differently, and then a valid lane rounds differently depending on where its
-// row lies in the arrays, which is what differs between one process and the processes of a
-// decomposed run. (Measured on the 2D dam break, 1 thread: the single body is also about twice
-// as fast as the main loop plus a clamped tail.) Each lane keeps its own partial sums, added up
-// in lane order at the end.
+// exactly W lanes, the lanes past e masked (they read particles of other cells: valid memory);
+// only where a chunk would run past the end of the arrays does the rest go one by one. Each lane
+// keeps its own partial sums, added up in lane order at the end.
+//
+// The tail loop is a second compiled copy of the pair code. With FMA contraction the compiler may
+// contract a*b+c differently in the two copies, and then a valid lane rounds differently
+// depending on where its row lies in the arrays: at the arrays' end in one process of a
+// decomposed run, in the middle in a single process. So the file that instantiates these loops
+// (src/cpu/cpu_solver.cpp) is compiled with -ffp-contract=off (CMakeLists.txt): every copy then
+// rounds as IEEE arithmetic says, and a decomposed run is bit-identical to a single process in
+// every mode. Measured (dsph2d, 1 thread, interleaved medians of 3): single -13 %, grid -7 %,
+// double -4 % against contraction; one loop body with every chunk's reads clamped instead
+// (gathers) was 2.7x slower.
 //
 // The order of every addition is fixed by the code, never by the thread count or the process
 // count.
@@ -24,11 +29,12 @@ namespace gridsph::cpu {
 // padding lanes of the last chunk. n is the length of the arrays behind j.
 template <int W, class Pair>
 inline void for_row_chunks(int b, int e, int n, Pair&& pair) {
-  const int last = n - 1;
-  for (int jb = b; jb < e; jb += W) {
+  int jb = b;
+  for (; jb < e && jb + W <= n; jb += W) {
 #pragma omp simd
-    for (int l = 0; l < W; ++l) pair(l, gmin(jb + l, last), jb + l < e);
+    for (int l = 0; l < W; ++l) pair(l, jb + l, jb + l < e);
   }
+  for (int j = jb; j < e; ++j) pair(j - jb, j, true);  // e - jb < W here
 }
 
 template <int W, class Real>

@@ -215,7 +215,8 @@ def test_resume_on_another_rank_count():
 
 
 def test_sigterm_stops_all_ranks_with_one_checkpoint():
-    extra = ["--t-end", "0.1", "--set", "time.output_interval=0.01", "--set", "time.frame_every=1"]
+    # long enough (0.3 s, about 11,000 steps) that the signal lands mid-run on a fast machine
+    extra = ["--t-end", "0.3", "--set", "time.output_interval=0.01", "--set", "time.frame_every=1"]
     ref = run_case(0, os.path.join(TMP, "s_term"), extra)
     out = os.path.join(TMP, "p_term")
     cmd = [MPIEXEC, "--oversubscribe", "-np", "2", BIN, "run", "--out", out, "--overwrite", "--quiet",
@@ -229,13 +230,15 @@ def test_sigterm_stops_all_ranks_with_one_checkpoint():
     # Every rank exits 130 after its checkpoint; OpenMPI's mpirun, itself signalled, then reports
     # its own status 1 for the job (MPICH passes 130 through): either is the interruption here.
     assert p.returncode in (130, 1), (p.returncode, err[-2000:])
-    assert "interrupted at step" in err and "resume with" in err, err[-2000:]
+    # (the ranks' own "interrupted at step ..." line may be lost with mpirun's forwarding of
+    # their output as it ends: run.json is the record)
     info = json.load(open(os.path.join(out, "run.json")))
     assert info["status"] == "interrupted", info["status"]
+    assert os.path.exists(os.path.join(out, "checkpoint.bin"))
     r = mpirun(2, ["run", "--resume", out, "--quiet", "--threads", "1"])
     assert r.returncode == 0, r.stderr[-2000:]
-    a = load(os.path.join(ref, "frames", "frame_000010.vtp"))
-    b = load(os.path.join(out, "frames", "frame_000010.pvtp"))
+    a = load(os.path.join(ref, "frames", "frame_000030.vtp"))
+    b = load(os.path.join(out, "frames", "frame_000030.pvtp"))
     assert all((a[k] == b[k]).all() for k in ("pos", "vel", "rho")), "the resumed run ends elsewhere"
     check_gauges_agree(ref, out)
 
