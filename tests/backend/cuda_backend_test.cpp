@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -237,7 +238,10 @@ TEST_P(CudaBackend, ParticleLeavingTheDomainIsRemovedLikeOnCpu) {
     EXPECT_EQ(lost[0][i].id, lost[1][i].id) << describe(c);
     EXPECT_EQ(lost[0][i].reason, lost[1][i].reason) << describe(c);
   }
-  EXPECT_EQ(lost[0][0].pos[0], lost[1][0].pos[0]) << "the drift is the same arithmetic on both";
+  // The drift x + dt v is the same arithmetic on both, up to contraction into an FMA (the CPU's
+  // passes are compiled without it, the device contracts): within an ulp or two of x.
+  EXPECT_NEAR(lost[0][0].pos[0], lost[1][0].pos[0], 4 * std::numeric_limits<float>::epsilon() * std::abs(lost[0][0].pos[0]))
+      << "the drift is the same arithmetic on both";
   EXPECT_EQ(after[0].id, after[1].id);
   EXPECT_LT(rms_position_difference(after[0], after[1]) / s.physics.dx, c.mode == "double" ? 1e-9 : 1e-3);
 }

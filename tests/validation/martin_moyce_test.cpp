@@ -116,7 +116,10 @@ TEST_P(MartinMoyce, DamBreakFollowsTheExperiment) {
     ASSERT_GT(cnt, 2);
     const double dh = sum / cnt - h_exp.v[i];
     std::printf("%s height T = %.2f  H_exp = %.2f  H_sim = %.3f  diff %+.3f\n", describe(c).c_str(), T, h_exp.v[i], sum / cnt, dh);
-    EXPECT_LE(std::abs(dh), 0.056) << "T = " << T;
+    // Allowed: the experiment's reading step (0.056) plus the simulated height's own step (one
+    // particle, dx / 2a = 1/64): rounding-level differences (FMA contraction or not, backend)
+    // move the late heights by about a particle (grid without contraction: 0.066 at T = 2.83).
+    EXPECT_LE(std::abs(dh), 0.056 + 1.0 / 64) << "T = " << T;
   }
 }
 
