@@ -65,7 +65,10 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-DeviationMetrics compare_series(const GaugeSeries& mode, const GaugeSeries& ref, double a, double z_impact) {
+namespace {
+
+// The output times must agree on the common rows (compare_series and the windows).
+size_t common_rows(const GaugeSeries& mode, const GaugeSeries& ref) {
   const size_t n = std::min(mode.t.size(), ref.t.size());
   for (size_t i = 0; i < n; ++i) {
     const double tol = 1e-9 * std::max(1.0, std::abs(ref.t[i]));
@@ -73,6 +76,13 @@ DeviationMetrics compare_series(const GaugeSeries& mode, const GaugeSeries& ref,
       throw std::runtime_error(fmt::format("output time {} differs: t = {} here, {} in the reference (same case and "
                                            "time.output_interval needed)", i, mode.t[i], ref.t[i]));
   }
+  return n;
+}
+
+}  // namespace
+
+DeviationMetrics compare_series(const GaugeSeries& mode, const GaugeSeries& ref, double a, double z_impact) {
+  const size_t n = common_rows(mode, ref);
   size_t begin = 0;
   while (begin < n && !(ref.t[begin] > 0)) ++begin;
 
@@ -95,18 +105,6 @@ DeviationMetrics compare_series(const GaugeSeries& mode, const GaugeSeries& ref,
 }
 
 namespace {
-
-// The output times must agree on the common rows (as compare_series checks them).
-size_t common_rows(const GaugeSeries& mode, const GaugeSeries& ref) {
-  const size_t n = std::min(mode.t.size(), ref.t.size());
-  for (size_t i = 0; i < n; ++i) {
-    const double tol = 1e-9 * std::max(1.0, std::abs(ref.t[i]));
-    if (!(std::abs(mode.t[i] - ref.t[i]) <= tol))
-      throw std::runtime_error(fmt::format("output time {} differs: t = {} here, {} in the reference (same case and "
-                                           "time.output_interval needed)", i, mode.t[i], ref.t[i]));
-  }
-  return n;
-}
 
 bool in_window(double t, const TimeWindow& w) {
   const double tol = 1e-9 * std::max(1.0, std::abs(w.t_hi));
