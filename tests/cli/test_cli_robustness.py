@@ -21,6 +21,8 @@ import traceback
 
 BIN = os.environ.get("GRIDSPH_BIN", "build/gridsph")
 SRC = os.environ.get("GRIDSPH_SOURCE_DIR", ".")
+sys.path.insert(0, os.path.join(SRC, "scripts"))
+import kill_resume  # noqa: E402  (scripts/kill_resume.py)
 TMP = tempfile.mkdtemp(prefix="gridsph_robust_")
 SHORT = ["--set", "time.t_end=0.04", "--set", "time.output_interval=0.005", "--set", "time.frame_every=1",
          "--threads", "1", "--quiet"]
@@ -205,7 +207,8 @@ def test_full_disk_mid_run_exits_3_with_complete_rows():
 
 
 def test_killed_runs_resume_bit_identical():
-    """grid mode, periodic checkpoints, SIGKILL three times at random moments, resume each time."""
+    """grid mode, periodic checkpoints, SIGKILL three times at random moments, resume each time
+    (scripts/kill_resume.py, which also makes the 100 s version of this test)."""
     sets = ["--precision", "grid", "--set", "time.t_end=0.06", "--set", "time.output_interval=0.005",
             "--set", "time.frame_every=2", "--set", "time.checkpoint_interval=0.004", "--threads", "1", "--quiet"]
     ref = os.path.join(TMP, "kill_ref")
@@ -213,26 +216,12 @@ def test_killed_runs_resume_bit_identical():
     assert run(["run", "--out", ref] + sets).returncode == 0
     duration = time.time() - t0
     out = os.path.join(TMP, "kill")
-    rng = random.Random(20261216)
-    p = subprocess.Popen([BIN, "run", "--out", out] + sets, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    kills = 0
-    while kills < 3:
-        time.sleep(rng.uniform(0.25, 0.6) * duration)
-        if p.poll() is not None:
-            break
-        p.send_signal(signal.SIGKILL)
-        p.wait()
-        kills += 1
-        if not os.path.exists(os.path.join(out, "checkpoint.bin")):  # killed before the first checkpoint
-            shutil.rmtree(out)
-            p = subprocess.Popen([BIN, "run", "--out", out] + sets, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        else:
-            p = subprocess.Popen([BIN, "run", "--resume", out, "--quiet"], stdout=subprocess.DEVNULL,
-                                 stderr=subprocess.DEVNULL)
-    assert p.wait() == 0
+    rc, kills = kill_resume.kill_and_resume(BIN, out, sets, duration, 3, random.Random(20261216),
+                                            log=lambda s: None, lo=0.25, hi=0.6)
+    assert rc == 0
     assert kills >= 1, "the run was never killed"
-    frames = sorted(f for f in os.listdir(os.path.join(ref, "frames")) if f.startswith("frame_"))
-    same_files(ref, out, ["gauges.csv", "checkpoint.bin", "lost_particles.csv"] + ["frames/" + f for f in frames])
+    assert kill_resume.differing_files(ref, out) == []
+    same_files(ref, out, ["checkpoint.bin"])
     print("  killed %d times" % kills)
 
 
