@@ -48,22 +48,31 @@ __global__ void layer_kernel(FluidView<P, D> f, GridFrame<D> g, int axis, int la
   in_layer[i] = P::cell_of(P::template load<D>(f.x, f.cell, i), g)[axis] == layer;
 }
 
+// The packed layout's one walk, shared by pack and unpack (which copy in opposite directions):
+// copy(&field[i], slot, bytes) for every field with any of `flags`, slot being particle k's
+// place in that field's block of the message (n values per block, blocks in field-list order).
+template <class P, int D, class Byte, class Copy>
+__device__ void walk_packed(const FluidView<P, D>& f, int i, int k, int n, unsigned flags, Byte* message,
+                            Copy copy) {
+  size_t off = 0;
+  for_each_fluid_field<P, D>(
+      [&](auto tag, auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if (!(tag.flags & flags)) return;
+        copy(&p[i], message + off + size_t(k) * sizeof(T), sizeof(T));
+        off += size_t(n) * sizeof(T);
+      },
+      f);
+}
+
 // out <- the fields with any of `flags` of the particles idx[0 .. n).
 template <class P, int D>
 __global__ void pack_kernel(FluidView<P, D> f, const int32_t* __restrict__ idx, int n, unsigned flags,
                             unsigned char* __restrict__ out) {
   const int k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k >= n) return;
-  const int i = idx[k];
-  size_t off = 0;
-  for_each_fluid_field<P, D>(
-      [&](auto tag, auto* p) {
-        using T = std::remove_pointer_t<decltype(p)>;
-        if (!(tag.flags & flags)) return;
-        memcpy(out + off + size_t(k) * sizeof(T), &p[i], sizeof(T));
-        off += size_t(n) * sizeof(T);
-      },
-      f);
+  walk_packed<P, D>(f, idx[k], k, n, flags, out,
+                    [](const void* field, unsigned char* slot, size_t bytes) { memcpy(slot, field, bytes); });
 }
 
 // The particles idx[0 .. n) <- in (the fields of `flags`).
@@ -72,16 +81,8 @@ __global__ void unpack_kernel(FluidView<P, D> f, const int32_t* __restrict__ idx
                               const unsigned char* __restrict__ in) {
   const int k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k >= n) return;
-  const int i = idx[k];
-  size_t off = 0;
-  for_each_fluid_field<P, D>(
-      [&](auto tag, auto* p) {
-        using T = std::remove_pointer_t<decltype(p)>;
-        if (!(tag.flags & flags)) return;
-        memcpy(&p[i], in + off + size_t(k) * sizeof(T), sizeof(T));
-        off += size_t(n) * sizeof(T);
-      },
-      f);
+  walk_packed<P, D>(f, idx[k], k, n, flags, in,
+                    [](void* field, const unsigned char* slot, size_t bytes) { memcpy(field, slot, bytes); });
 }
 
 // Appended particles n0 .. n0 + n: what a message does not carry (recomputed this step), and
