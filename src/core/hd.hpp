@@ -7,6 +7,16 @@
 #define GRIDSPH_HD inline
 #endif
 
+// Before a GRIDSPH_HD template that calls a functor it is handed (the field-list visitors): with
+// a host-only functor, such as a host lambda, the instance is then host-only, as it is only ever
+// called from host code, instead of nvcc warning "calling a __host__ function from a __host__
+// __device__ function" (warning 20011) for every instance.
+#if defined(__CUDACC__)
+#define GRIDSPH_HD_CALLS_FUNCTOR _Pragma("nv_exec_check_disable")
+#else
+#define GRIDSPH_HD_CALLS_FUNCTOR
+#endif
+
 #include <cmath>
 
 namespace gridsph {

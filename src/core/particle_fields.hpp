@@ -74,6 +74,7 @@ struct FieldTag {
 namespace detail {
 // Calls fn(tag, member...) once per component of one field of every object, or not at all when
 // the policy does not store it.
+GRIDSPH_HD_CALLS_FUNCTOR
 template <unsigned Flags, bool Vector, int D, bool CellRelative, class Fn, class... Members>
 GRIDSPH_HD void visit_field(const char* name, Fn& fn, Members&... members) {
   if constexpr ((Flags & kCellRelative) && !CellRelative) {
@@ -88,6 +89,7 @@ GRIDSPH_HD void visit_field(const char* name, Fn& fn, Members&... members) {
 
 // fn(tag, objs.field[...]...) for every component of every fluid field that policy P stores, in
 // the list's order, on any objects laid out by the list (views, host or device arrays).
+GRIDSPH_HD_CALLS_FUNCTOR
 template <class P, int D, class Fn, class... Objs>
 GRIDSPH_HD void for_each_fluid_field(Fn&& fn, Objs&... objs) {
 #define GRIDSPH_VISIT(name, type, vector, flags) \
@@ -96,6 +98,7 @@ GRIDSPH_HD void for_each_fluid_field(Fn&& fn, Objs&... objs) {
 #undef GRIDSPH_VISIT
 }
 
+GRIDSPH_HD_CALLS_FUNCTOR
 template <class P, int D, class Fn, class... Objs>
 GRIDSPH_HD void for_each_boundary_field(Fn&& fn, Objs&... objs) {
 #define GRIDSPH_VISIT(name, type, vector, flags) \
