@@ -18,7 +18,7 @@ THREADS=${THREADS:-2}
 REFS=${REFS:-"dsph2d dsph3d"}
 MODES=${MODES:-"double single grid gridf"}
 ROUNDS=${ROUNDS:-3}
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+[ -n "${OMP_WAIT_POLICY:-}" ] && export OMP_WAIT_POLICY
 command -v taskset >/dev/null || { echo "taskset (util-linux) is needed" >&2; exit 2; }
 [ "$(nproc)" -ge "$THREADS" ] || { echo "THREADS=$THREADS but only $(nproc) cores" >&2; exit 2; }
 mkdir -p "$OUTDIR"

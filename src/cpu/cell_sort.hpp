@@ -26,17 +26,23 @@ class CellSorter {
   // particles and one barrier fewer) and stored to keys_out when it is not null. A key outside
   // [0, ncells) is not sorted: the call returns the largest such i, or -1 when there is none
   // (start and perm are then complete).
+  //
+  // bounds (optional): the particle ranges of the threads, threads + 1 entries from 0 to n; chunk
+  // c, run by thread c, is [bounds[c], bounds[c + 1]) (the caller's shares, so that each thread
+  // reads the particles it last wrote). Without them, or when they do not cover n, equal chunks.
   template <class KeyFn>
   int sort_keyed(KeyFn&& key, int32_t* keys_out, int n, int ncells, int threads,
-                 std::vector<int32_t>& start, std::vector<int32_t>& perm) {
+                 std::vector<int32_t>& start, std::vector<int32_t>& perm,
+                 const std::vector<int32_t>* bounds = nullptr) {
     // Chunking depends on the thread count, the result does not (stable order is unique).
-    const int chunks = std::max(1, std::min(threads, n / 4096 + 1));
+    const bool given = bounds && int(bounds->size()) == threads + 1 && bounds->front() == 0 && bounds->back() == n;
+    const int chunks = given ? threads : std::max(1, std::min(threads, n / 4096 + 1));
     hist_.assign(size_t(chunks) * size_t(ncells), 0);
     start.assign(size_t(ncells) + 1, 0);
     perm.resize(size_t(n));
     if (!keys_out) keys_.resize(size_t(n));
     int32_t* const k = keys_out ? keys_out : keys_.data();
-    auto chunk_begin = [&](int c) { return int(int64_t(n) * c / chunks); };
+    auto chunk_begin = [&](int c) { return given ? (*bounds)[size_t(c)] : int(int64_t(n) * c / chunks); };
     int bad = -1;
 
 #pragma omp parallel for schedule(static, 1) num_threads(chunks) reduction(max : bad)
@@ -75,9 +81,14 @@ class CellSorter {
   void order_bins_by(const uint32_t* key, const std::vector<int32_t>& start, std::vector<int32_t>& perm,
                      int threads) const {
     const int bins = int(start.size()) - 1;
-    int32_t* const p = perm.data();
 #pragma omp parallel for schedule(static) num_threads(threads)
-    for (int c = 0; c < bins; ++c) {
+    for (int c = 0; c < bins; ++c) order_bins_by(key, start, perm, c, c + 1);
+  }
+  // The same for the bins [bin_begin, bin_end) only, on the calling thread.
+  static void order_bins_by(const uint32_t* key, const std::vector<int32_t>& start, std::vector<int32_t>& perm,
+                            int bin_begin, int bin_end) {
+    int32_t* const p = perm.data();
+    for (int c = bin_begin; c < bin_end; ++c) {
       const int32_t b = start[size_t(c)], e = start[size_t(c) + 1];
       for (int32_t k = b + 1; k < e; ++k) {
         const int32_t v = p[k];

@@ -30,6 +30,7 @@ class CpuSolver final : public SolverBase<P, D> {
  public:
   explicit CpuSolver(const SolverSetup& s) : Base(s, std::make_unique<HostPhaseClock>()) {
     threads_ = s.threads > 0 ? s.threads : omp_get_max_threads();
+    part_.set_threads(threads_);
   }
 
   std::string backend() const override { return "cpu"; }
@@ -38,15 +39,23 @@ class CpuSolver final : public SolverBase<P, D> {
   // Bins the fluid particles (the key pass of the sort; the lost ones into the last bin),
   // orders each cell by id, records and drops the lost particles, and reorders every permuted
   // field in one gather pass into the shadow arrays, which then swap places with the live ones.
-  // rho and the density accumulators are zeroed in the same pass.
+  // rho and the density accumulators are zeroed in the same pass. The threads' shares of the
+  // step (thread_partition.hpp) are set here, from the new cell table and the last step's times.
   void sort() override {
     const auto f = hp_.fluid_view();
     const GridFrame<D> g = g_;
     const Real lo = this->rho_min_, hi = this->rho_max_;
     const int32_t lost_bin = ncells_;
+    part_.update();
     sorter_.sort_keyed([f, g, lo, hi, lost_bin](int i) { return bin_of<P, D>(f, i, g, lo, hi, lost_bin); }, f.lin,
-                       f.n, ncells_ + 1, threads_, fstart_, perm_);
-    sorter_.order_bins_by(f.id, fstart_, perm_, threads_);
+                       f.n, ncells_ + 1, threads_, fstart_, perm_, &part_.bounds());
+    const int64_t per_layer = cells_per_layer();
+    part_.split(fstart_.data(), per_layer, g_.n[D - 1]);
+    cpu::for_each_share(part_, [&](int t) {  // the last share also orders the lost particles' bin
+      const int b = int(part_.layer_begin(t) * per_layer);
+      const int e = t + 1 == threads_ ? ncells_ + 1 : int(part_.layer_begin(t + 1) * per_layer);
+      CellSorter::order_bins_by(f.id, fstart_, perm_, b, e);
+    });
     const int n = fstart_[size_t(ncells_)];  // the particles kept
     if (n < f.n) this->record_lost(perm_.data() + n, size_t(f.n - n));
     resize_fields(shadow_, size_t(n), kPermuted);
@@ -54,8 +63,7 @@ class CpuSolver final : public SolverBase<P, D> {
     Real* const rho_prev = rho_prev_.data();
     const int32_t* const perm = perm_.data();
     const auto dst = shadow_.view();
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int k = 0; k < n; ++k) {
+    for_each_particle([&](int k) {
       const int32_t i = perm[k];
       for_each_fluid_field<P, D>(
           [k, i](auto tag, auto* to, auto* from) {
@@ -63,7 +71,7 @@ class CpuSolver final : public SolverBase<P, D> {
           },
           dst, f);
       f.rho[k] = rho_prev[k] = Real(0);  // not carried: the density sums accumulate from zero
-    }
+    });
     hp_.f.swap_fields(shadow_, kPermuted);
     if (n < f.n) resize_fields(hp_.f, size_t(n));  // the removed particles' slots
     if (this->exchange_) {  // where each particle went, for the exchange's selections (remap)
@@ -90,14 +98,13 @@ class CpuSolver final : public SolverBase<P, D> {
     Real* a_prev[D];
     for (int d = 0; d < D; ++d) a_prev[d] = a_prev_[d].data();
     const cpu::Split<Real> rho_sum{f.rho, rho_prev};
-    cpu::for_each_layer<D>(g_, fstart_.data(), wall_start(), threads_, [&](int i, const auto& rows) {
+    cpu::for_each_layer<D>(g_, fstart_.data(), wall_start(), part_, [&](int i, const auto& rows) {
       cpu::density_half<P, D>(i, rows, f, rho_sum, b, g_, k_);
     });
     const double half_dt = dt_prev > 0 ? 0.5 * dt_prev : 0.0;
     const Real w0 = k_.kernel.w(Real(0));
     const auto k = k_;
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int i = 0; i < n; ++i) {
+    for_each_particle([&](int i) {
       const Real rho = k.mass * (w0 + (f.rho[i] + rho_prev[i]));
       const Real p = k.eos.pressure(rho);
       f.rho[i] = rho;
@@ -107,7 +114,7 @@ class CpuSolver final : public SolverBase<P, D> {
       if (half_dt > 0 && !f.ghost[i]) kick<P, D>(i, f, half_dt);  // a ghost's velocity comes from its owner
       for (int d = 0; d < D; ++d) f.a[d][i] = a_prev[d][i] = Real(0);
       f.dtc[i] = mu_prev[i] = Real(0);
-    }
+    });
   }
 
   // The symmetric sums into a + a_prev_ (acceleration) and dtc + mu_prev_ (largest |mu_ij|), then
@@ -115,7 +122,6 @@ class CpuSolver final : public SolverBase<P, D> {
   ForceSummary forces() override {
     const auto f = hp_.fluid_view();
     const auto b = hp_.boundary_view();
-    const int n = f.n;
     const Real* const pr = pr_.data();
     const Real* const c = c_.data();
     Real* const mu_prev = mu_prev_.data();
@@ -124,14 +130,17 @@ class CpuSolver final : public SolverBase<P, D> {
     cpu::Split<Real> acc[D];
     for (int d = 0; d < D; ++d) acc[d] = {f.a[d], a_prev[d]};
     const cpu::Split<Real> mu{f.dtc, mu_prev};
-    cpu::for_each_layer<D>(g_, fstart_.data(), wall_start(), threads_, [&](int i, const auto& rows) {
+    cpu::for_each_layer<D>(g_, fstart_.data(), wall_start(), part_, [&](int i, const auto& rows) {
       cpu::force_half<P, D>(i, rows, f, pr, c, acc, mu, b, g_, k_);
     });
-    double dt_min = 1e300;
-    int bad = 0;
+    // Per share, then combined: a minimum and an integer count, the same in any order.
+    std::vector<double> dt_share(size_t(threads_), 1e300);
+    std::vector<int> bad_share(size_t(threads_), 0);
     const auto k = k_;
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(min : dt_min) reduction(+ : bad)
-    for (int i = 0; i < n; ++i) {
+    cpu::for_each_share(part_, [&](int t) {
+      double dt_min = 1e300;
+      int bad = 0;
+      for (int i = part_.first(t); i < part_.first(t + 1); ++i) {
       Vec<D, Real> sum;
       for (int d = 0; d < D; ++d) sum[d] = f.a[d][i] + a_prev[d][i];
       const auto r = finish_force<Real, D>(k, sum, c[i], gmax(f.dtc[i], mu_prev[i]));
@@ -144,17 +153,38 @@ class CpuSolver final : public SolverBase<P, D> {
       if (f.ghost[i]) continue;  // its owner counts it
       dt_min = std::min(dt_min, double(r.dt));
       bad += ok ? 0 : 1;
+      }
+      dt_share[size_t(t)] = dt_min;
+      bad_share[size_t(t)] = bad;
+    });
+    ForceSummary out{1e300, 0};
+    for (int t = 0; t < threads_; ++t) {
+      out.dt_min = std::min(out.dt_min, dt_share[size_t(t)]);
+      out.non_finite += bad_share[size_t(t)];
     }
-    return ForceSummary{dt_min, bad};
+    return out;
   }
 
   void integrate(double dt) override {
     const auto f = hp_.fluid_view();
-    const int n = f.n;
     const GridFrame<D> g = g_;
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int i = 0; i < n; ++i)
+    for_each_particle([&](int i) {
       if (!f.ghost[i]) kick_drift<P, D>(i, f, dt, g);  // ghosts are dropped before the next step
+    });
+  }
+
+  // body(i) for every fluid particle, each thread over its share (the same particles in every
+  // loop of a step: thread_partition.hpp).
+  template <class Body>
+  void for_each_particle(Body&& body) const {
+    cpu::for_each_share(part_, [&](int t) {
+      for (int i = part_.first(t); i < part_.first(t + 1); ++i) body(i);
+    });
+  }
+  int64_t cells_per_layer() const {
+    int64_t per_layer = 1;
+    for (int d = 0; d < D - 1; ++d) per_layer *= g_.n[d];
+    return per_layer;
   }
 
   // ---- HaloStore: a decomposed run's exchange, on the live host arrays ------------------------
@@ -242,6 +272,7 @@ class CpuSolver final : public SolverBase<P, D> {
   const int32_t* wall_start() const { return hp_.nb() > 0 ? bstart_.data() : nullptr; }
 
   int threads_ = 1;
+  cpu::ThreadPartition part_;  // the threads' shares of this step
   CellSorter sorter_;
   std::vector<int32_t> fstart_, perm_, inv_perm_;
   typename HostParticles<P, D>::Fluid shadow_;  // the reorder gathers into it, then it swaps

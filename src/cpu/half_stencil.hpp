@@ -13,7 +13,8 @@
 //
 // Determinism without atomics: a layer is the set of cells with the same index on the last axis
 // (a row of cells in 2D, a slab in 3D, a cell in 1D). A particle's forward stencil lies in its own
-// layer and the next one. Each layer is processed whole by one thread, in particle order, and
+// layer and the next one. Each layer is processed whole by one thread (a contiguous share of the
+// layers per thread, thread_partition.hpp), in particle order, and
 // every particle has two accumulators: `own`, which only its own layer's pass writes, and
 // `from_prev`, which only the previous layer's pass writes. So no two threads ever write the
 // same value, each accumulator receives its contributions in an order fixed by the particle
@@ -24,6 +25,7 @@
 #include "core/particle_view.hpp"
 #include "core/precision.hpp"
 #include "cpu/row_chunks.hpp"
+#include "cpu/thread_partition.hpp"
 
 namespace gridsph::cpu {
 
@@ -86,24 +88,39 @@ inline CellRows<D> cell_rows(const GridFrame<D>& g, const Vec<D, int32_t>& c, co
   return r;
 }
 
-// Calls body(i, rows) for every fluid particle, a layer at a time per thread, in particle order,
-// with the rows of its cell. wall_start: the boundary's cell table, or null without walls.
+// Calls body(i, rows) for every fluid particle, with the rows of its cell: thread t walks the
+// layers of its share of `part` (thread_partition.hpp) in particle order and adds the time it
+// took to the partition, for the next step's shares. wall_start: the boundary's cell table, or
+// null without walls. `part` must have been split on this cell table.
+template <int D, class Body>
+inline void for_each_layer(const GridFrame<D>& g, const int32_t* start, const int32_t* wall_start,
+                           ThreadPartition& part, Body&& body) {
+  int64_t per_layer = 1;
+  for (int d = 0; d < D - 1; ++d) per_layer *= g.n[d];
+  for_each_share(part, [&](int t) {
+    const double t0 = omp_get_wtime();
+    for (int layer = part.layer_begin(t); layer < part.layer_begin(t + 1); ++layer) {
+      const int64_t c_end = (layer + 1) * per_layer;
+      for (int64_t cell = layer * per_layer; cell < c_end; ++cell) {
+        const int b = start[cell], e = start[cell + 1];
+        if (b == e) continue;
+        const CellRows<D> rows = cell_rows<D>(g, g.unlinear(int32_t(cell)), start, wall_start);
+        for (int i = b; i < e; ++i) body(i, rows);
+      }
+    }
+    part.add_seconds(t, omp_get_wtime() - t0);
+  });
+}
+
+// The same with equal shares for `threads` threads (tests and one-off callers).
 template <int D, class Body>
 inline void for_each_layer(const GridFrame<D>& g, const int32_t* start, const int32_t* wall_start,
                            int threads, Body&& body) {
   int64_t per_layer = 1;
   for (int d = 0; d < D - 1; ++d) per_layer *= g.n[d];
-  const int layers = g.n[D - 1];
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (int layer = 0; layer < layers; ++layer) {
-    const int64_t c_end = (layer + 1) * per_layer;
-    for (int64_t cell = layer * per_layer; cell < c_end; ++cell) {
-      const int b = start[cell], e = start[cell + 1];
-      if (b == e) continue;
-      const CellRows<D> rows = cell_rows<D>(g, g.unlinear(int32_t(cell)), start, wall_start);
-      for (int i = b; i < e; ++i) body(i, rows);
-    }
-  }
+  ThreadPartition part(threads);
+  part.split(start, per_layer, g.n[D - 1]);
+  for_each_layer<D>(g, start, wall_start, part, body);
 }
 
 // One accumulator pair per field: own (written by the particle's own layer) and from_prev
