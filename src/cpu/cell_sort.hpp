@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "cpu/thread_partition.hpp"
+
 namespace gridsph {
 
 class CellSorter {
@@ -43,37 +45,63 @@ class CellSorter {
     if (!keys_out) keys_.resize(size_t(n));
     int32_t* const k = keys_out ? keys_out : keys_.data();
     auto chunk_begin = [&](int c) { return given ? (*bounds)[size_t(c)] : int(int64_t(n) * c / chunks); };
-    int bad = -1;
-
-#pragma omp parallel for schedule(static, 1) num_threads(chunks) reduction(max : bad)
-    for (int c = 0; c < chunks; ++c) {
+    // Four stages in one parallel region (slot c = chunk c): the histogram of each chunk; each
+    // slot's share of the cells totalled over the chunks; the exclusive scan of that share,
+    // cell-major then chunk, from the totals before it (hist becomes each chunk's write cursor
+    // per cell); the scatter of each chunk. The scan was serial before: at 15,000 cells and two
+    // chunks it took 4 % of a 2-thread step (dsph2d).
+    bad_.assign(size_t(chunks), -1);
+    total_.assign(size_t(chunks) + 1, 0);
+    auto failed = [&] {  // read after the first stage's barrier only
+      for (int c = 0; c < chunks; ++c)
+        if (bad_[size_t(c)] >= 0) return true;
+      return false;
+    };
+    auto cells_of = [&](int c) { return int(int64_t(ncells) * c / chunks); };
+    auto histogram = [&](int c) {
       int32_t* h = hist_.data() + size_t(c) * ncells;
+      int bad = -1;
       for (int i = chunk_begin(c); i < chunk_begin(c + 1); ++i) {
         const int32_t ki = key(i);
         k[i] = ki;
         if (ki >= 0 && ki < ncells) ++h[ki];
         else bad = std::max(bad, i);
       }
-    }
-    if (bad >= 0) return bad;
-    // Exclusive scan, cell-major then chunk: hist becomes each chunk's write cursor per cell.
-    int32_t run = 0;
-    for (int cell = 0; cell < ncells; ++cell) {
-      start[cell] = run;
+      bad_[size_t(c)] = bad;
+    };
+    auto totals = [&](int s) {
+      if (failed()) return;
+      int32_t sum = 0;
       for (int c = 0; c < chunks; ++c) {
-        int32_t& h = hist_[size_t(c) * ncells + cell];
-        const int32_t cnt = h;
-        h = run;
-        run += cnt;
+        const int32_t* h = hist_.data() + size_t(c) * ncells;
+        for (int cell = cells_of(s); cell < cells_of(s + 1); ++cell) sum += h[cell];
       }
-    }
-    start[ncells] = run;
-#pragma omp parallel for schedule(static, 1) num_threads(chunks)
-    for (int c = 0; c < chunks; ++c) {
+      total_[size_t(s) + 1] = sum;
+    };
+    auto scan = [&](int s) {
+      if (failed()) return;
+      int32_t run = 0;
+      for (int r = 0; r <= s; ++r) run += total_[size_t(r)];
+      for (int cell = cells_of(s); cell < cells_of(s + 1); ++cell) {
+        start[size_t(cell)] = run;
+        for (int c = 0; c < chunks; ++c) {
+          int32_t& h = hist_[size_t(c) * ncells + cell];
+          const int32_t cnt = h;
+          h = run;
+          run += cnt;
+        }
+      }
+      if (s + 1 == chunks) start[size_t(ncells)] = run;
+    };
+    auto scatter = [&](int c) {
+      if (failed()) return;
       int32_t* h = hist_.data() + size_t(c) * ncells;
       for (int i = chunk_begin(c); i < chunk_begin(c + 1); ++i) perm[h[k[i]]++] = i;
-    }
-    return -1;
+    };
+    cpu::for_each_slot(chunks, histogram, totals, scan, scatter);
+    int bad = -1;
+    for (int c = 0; c < chunks; ++c) bad = std::max(bad, bad_[size_t(c)]);
+    return bad;
   }
 
   // Orders the particles of every bin of the last sort by key[perm[k]] (insertion sort: after
@@ -103,6 +131,8 @@ class CellSorter {
  private:
   std::vector<int32_t> hist_;  // chunks x ncells
   std::vector<int32_t> keys_;  // the keys, when the caller keeps none
+  std::vector<int> bad_;       // per chunk: the largest particle whose key is out of range, or -1
+  std::vector<int32_t> total_;  // per slot of cells: its particles (total_[s + 1]), total_[0] = 0
 };
 
 }  // namespace gridsph

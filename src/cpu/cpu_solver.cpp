@@ -51,11 +51,7 @@ class CpuSolver final : public SolverBase<P, D> {
                        f.n, ncells_ + 1, threads_, fstart_, perm_, &part_.bounds());
     const int64_t per_layer = cells_per_layer();
     part_.split(fstart_.data(), per_layer, g_.n[D - 1]);
-    cpu::for_each_share(part_, [&](int t) {  // the last share also orders the lost particles' bin
-      const int b = int(part_.layer_begin(t) * per_layer);
-      const int e = t + 1 == threads_ ? ncells_ + 1 : int(part_.layer_begin(t + 1) * per_layer);
-      CellSorter::order_bins_by(f.id, fstart_, perm_, b, e);
-    });
+    CellSorter::order_bins_by(f.id, fstart_, perm_, ncells_, ncells_ + 1);  // the lost particles' bin
     const int n = fstart_[size_t(ncells_)];  // the particles kept
     if (n < f.n) this->record_lost(perm_.data() + n, size_t(f.n - n));
     resize_fields(shadow_, size_t(n), kPermuted);
@@ -63,14 +59,19 @@ class CpuSolver final : public SolverBase<P, D> {
     Real* const rho_prev = rho_prev_.data();
     const int32_t* const perm = perm_.data();
     const auto dst = shadow_.view();
-    for_each_particle([&](int k) {
-      const int32_t i = perm[k];
-      for_each_fluid_field<P, D>(
-          [k, i](auto tag, auto* to, auto* from) {
-            if constexpr (decltype(tag)::flags & kPermuted) to[k] = from[i];
-          },
-          dst, f);
-      f.rho[k] = rho_prev[k] = Real(0);  // not carried: the density sums accumulate from zero
+    // A share's bins hold exactly its particles: each thread orders its bins, then gathers them.
+    cpu::for_each_share(part_, [&](int t) {
+      CellSorter::order_bins_by(f.id, fstart_, perm_, int(part_.layer_begin(t) * per_layer),
+                                int(part_.layer_begin(t + 1) * per_layer));
+      for (int k = part_.first(t); k < part_.first(t + 1); ++k) {
+        const int32_t i = perm[k];
+        for_each_fluid_field<P, D>(
+            [k, i](auto tag, auto* to, auto* from) {
+              if constexpr (decltype(tag)::flags & kPermuted) to[k] = from[i];
+            },
+            dst, f);
+        f.rho[k] = rho_prev[k] = Real(0);  // not carried: the density sums accumulate from zero
+      }
     });
     hp_.f.swap_fields(shadow_, kPermuted);
     if (n < f.n) resize_fields(hp_.f, size_t(n));  // the removed particles' slots
@@ -98,23 +99,31 @@ class CpuSolver final : public SolverBase<P, D> {
     Real* a_prev[D];
     for (int d = 0; d < D; ++d) a_prev[d] = a_prev_[d].data();
     const cpu::Split<Real> rho_sum{f.rho, rho_prev};
-    cpu::for_each_layer<D>(g_, fstart_.data(), wall_start(), part_, [&](int i, const auto& rows) {
-      cpu::density_half<P, D>(i, rows, f, rho_sum, b, g_, k_);
-    });
     const double half_dt = dt_prev > 0 ? 0.5 * dt_prev : 0.0;
     const Real w0 = k_.kernel.w(Real(0));
     const auto k = k_;
-    for_each_particle([&](int i) {
-      const Real rho = k.mass * (w0 + (f.rho[i] + rho_prev[i]));
-      const Real p = k.eos.pressure(rho);
-      f.rho[i] = rho;
-      f.p[i] = p;
-      pr[i] = pressure_term(rho, p);
-      c[i] = k.eos.sound_speed(rho);
-      if (half_dt > 0 && !f.ghost[i]) kick<P, D>(i, f, half_dt);  // a ghost's velocity comes from its owner
-      for (int d = 0; d < D; ++d) f.a[d][i] = a_prev[d][i] = Real(0);
-      f.dtc[i] = mu_prev[i] = Real(0);
-    });
+    const int32_t* const ws = wall_start();
+    // The sums, then the per-particle part after a barrier (a particle's sum is complete only
+    // when the previous layer's pass is done too), in one parallel region.
+    auto sums = [&](int t) {
+      cpu::for_share_layers<D>(g_, fstart_.data(), ws, part_, t, [&](int i, const auto& rows) {
+        cpu::density_half<P, D>(i, rows, f, rho_sum, b, g_, k_);
+      });
+    };
+    auto finish = [&](int t) {
+      for (int i = part_.first(t); i < part_.first(t + 1); ++i) {
+        const Real rho = k.mass * (w0 + (f.rho[i] + rho_prev[i]));
+        const Real p = k.eos.pressure(rho);
+        f.rho[i] = rho;
+        f.p[i] = p;
+        pr[i] = pressure_term(rho, p);
+        c[i] = k.eos.sound_speed(rho);
+        if (half_dt > 0 && !f.ghost[i]) kick<P, D>(i, f, half_dt);  // a ghost's velocity comes from its owner
+        for (int d = 0; d < D; ++d) f.a[d][i] = a_prev[d][i] = Real(0);
+        f.dtc[i] = mu_prev[i] = Real(0);
+      }
+    };
+    cpu::for_each_share(part_, sums, finish);
   }
 
   // The symmetric sums into a + a_prev_ (acceleration) and dtc + mu_prev_ (largest |mu_ij|), then
@@ -130,33 +139,38 @@ class CpuSolver final : public SolverBase<P, D> {
     cpu::Split<Real> acc[D];
     for (int d = 0; d < D; ++d) acc[d] = {f.a[d], a_prev[d]};
     const cpu::Split<Real> mu{f.dtc, mu_prev};
-    cpu::for_each_layer<D>(g_, fstart_.data(), wall_start(), part_, [&](int i, const auto& rows) {
-      cpu::force_half<P, D>(i, rows, f, pr, c, acc, mu, b, g_, k_);
-    });
     // Per share, then combined: a minimum and an integer count, the same in any order.
     std::vector<double> dt_share(size_t(threads_), 1e300);
     std::vector<int> bad_share(size_t(threads_), 0);
     const auto k = k_;
-    cpu::for_each_share(part_, [&](int t) {
+    const int32_t* const ws = wall_start();
+    // The sums, then gravity and the bounds after a barrier, in one parallel region.
+    auto sums = [&](int t) {
+      cpu::for_share_layers<D>(g_, fstart_.data(), ws, part_, t, [&](int i, const auto& rows) {
+        cpu::force_half<P, D>(i, rows, f, pr, c, acc, mu, b, g_, k_);
+      });
+    };
+    auto finish = [&](int t) {
       double dt_min = 1e300;
       int bad = 0;
       for (int i = part_.first(t); i < part_.first(t + 1); ++i) {
-      Vec<D, Real> sum;
-      for (int d = 0; d < D; ++d) sum[d] = f.a[d][i] + a_prev[d][i];
-      const auto r = finish_force<Real, D>(k, sum, c[i], gmax(f.dtc[i], mu_prev[i]));
-      bool ok = std::isfinite(double(r.dt)) && std::isfinite(double(f.rho[i]));
-      for (int d = 0; d < D; ++d) {
-        f.a[d][i] = r.a[d];
-        ok = ok && std::isfinite(double(r.a[d]));
-      }
-      f.dtc[i] = r.dt;
-      if (f.ghost[i]) continue;  // its owner counts it
-      dt_min = std::min(dt_min, double(r.dt));
-      bad += ok ? 0 : 1;
+        Vec<D, Real> sum;
+        for (int d = 0; d < D; ++d) sum[d] = f.a[d][i] + a_prev[d][i];
+        const auto r = finish_force<Real, D>(k, sum, c[i], gmax(f.dtc[i], mu_prev[i]));
+        bool ok = std::isfinite(double(r.dt)) && std::isfinite(double(f.rho[i]));
+        for (int d = 0; d < D; ++d) {
+          f.a[d][i] = r.a[d];
+          ok = ok && std::isfinite(double(r.a[d]));
+        }
+        f.dtc[i] = r.dt;
+        if (f.ghost[i]) continue;  // its owner counts it
+        dt_min = std::min(dt_min, double(r.dt));
+        bad += ok ? 0 : 1;
       }
       dt_share[size_t(t)] = dt_min;
       bad_share[size_t(t)] = bad;
-    });
+    };
+    cpu::for_each_share(part_, sums, finish);
     ForceSummary out{1e300, 0};
     for (int t = 0; t < threads_; ++t) {
       out.dt_min = std::min(out.dt_min, dt_share[size_t(t)]);

@@ -88,28 +88,33 @@ inline CellRows<D> cell_rows(const GridFrame<D>& g, const Vec<D, int32_t>& c, co
   return r;
 }
 
-// Calls body(i, rows) for every fluid particle, with the rows of its cell: thread t walks the
-// layers of its share of `part` (thread_partition.hpp) in particle order and adds the time it
-// took to the partition, for the next step's shares. wall_start: the boundary's cell table, or
-// null without walls. `part` must have been split on this cell table.
+// Calls body(i, rows) for every fluid particle of share t of `part` (thread_partition.hpp), with
+// the rows of its cell: the layers of the share in particle order. Adds the time it took to the
+// partition, for the next step's shares. wall_start: the boundary's cell table, or null without
+// walls. `part` must have been split on this cell table.
+template <int D, class Body>
+inline void for_share_layers(const GridFrame<D>& g, const int32_t* start, const int32_t* wall_start,
+                             ThreadPartition& part, int t, Body&& body) {
+  int64_t per_layer = 1;
+  for (int d = 0; d < D - 1; ++d) per_layer *= g.n[d];
+  const double t0 = omp_get_wtime();
+  for (int layer = part.layer_begin(t); layer < part.layer_begin(t + 1); ++layer) {
+    const int64_t c_end = (layer + 1) * per_layer;
+    for (int64_t cell = layer * per_layer; cell < c_end; ++cell) {
+      const int b = start[cell], e = start[cell + 1];
+      if (b == e) continue;
+      const CellRows<D> rows = cell_rows<D>(g, g.unlinear(int32_t(cell)), start, wall_start);
+      for (int i = b; i < e; ++i) body(i, rows);
+    }
+  }
+  part.add_seconds(t, omp_get_wtime() - t0);
+}
+
+// Every share, one thread each.
 template <int D, class Body>
 inline void for_each_layer(const GridFrame<D>& g, const int32_t* start, const int32_t* wall_start,
                            ThreadPartition& part, Body&& body) {
-  int64_t per_layer = 1;
-  for (int d = 0; d < D - 1; ++d) per_layer *= g.n[d];
-  for_each_share(part, [&](int t) {
-    const double t0 = omp_get_wtime();
-    for (int layer = part.layer_begin(t); layer < part.layer_begin(t + 1); ++layer) {
-      const int64_t c_end = (layer + 1) * per_layer;
-      for (int64_t cell = layer * per_layer; cell < c_end; ++cell) {
-        const int b = start[cell], e = start[cell + 1];
-        if (b == e) continue;
-        const CellRows<D> rows = cell_rows<D>(g, g.unlinear(int32_t(cell)), start, wall_start);
-        for (int i = b; i < e; ++i) body(i, rows);
-      }
-    }
-    part.add_seconds(t, omp_get_wtime() - t0);
-  });
+  for_each_share(part, [&](int t) { for_share_layers<D>(g, start, wall_start, part, t, body); });
 }
 
 // The same with equal shares for `threads` threads (tests and one-off callers).

@@ -111,19 +111,42 @@ class ThreadPartition {
   std::vector<int32_t> first_;
 };
 
-// Runs body(t) on thread t of a team of p.threads() (slot by slot if the runtime gives fewer).
-template <class Body>
-inline void for_each_share(const ThreadPartition& p, Body&& body) {
-  const int T = p.threads();
-  if (T == 1) {
-    body(0);
+// Runs each stage on every slot 0..T-1, stage after stage: thread t of a team of T runs stage(t)
+// for each stage in turn, with a barrier between stages (one parallel region for all of them: a
+// region costs about two barriers). Should the runtime give a smaller team, its first thread
+// runs every slot of each stage in turn instead (the same work, not parallel).
+template <class... Stages>
+inline void for_each_slot(int T, Stages&&... stages) {
+  auto serially = [T](auto& stage) {
+    for (int t = 0; t < T; ++t) stage(t);
+  };
+  if (T <= 1) {
+    (serially(stages), ...);
     return;
   }
 #pragma omp parallel num_threads(T)
   {
-    const int got = omp_get_num_threads();
-    for (int t = omp_get_thread_num(); t < T; t += got) body(t);
+    if (omp_get_num_threads() == T) {
+      const int t = omp_get_thread_num();
+      bool first = true;
+      auto in_turn = [t, &first](auto& stage) {
+        if (!first) {
+#pragma omp barrier
+        }
+        first = false;
+        stage(t);
+      };
+      (in_turn(stages), ...);
+    } else if (omp_get_thread_num() == 0) {
+      (serially(stages), ...);
+    }
   }
+}
+
+// The same over the shares of a partition: stage(t) works on share t.
+template <class... Stages>
+inline void for_each_share(const ThreadPartition& p, Stages&&... stages) {
+  for_each_slot(p.threads(), stages...);
 }
 
 }  // namespace gridsph::cpu
