@@ -11,6 +11,10 @@
 #        MODES (all, or a comma list such as double,grid), OMP_WAIT_POLICY (passive: idle OpenMP
 #        threads sleep instead of spinning, which on a shared, oversubscribed machine is many times
 #        faster; set OMP_WAIT_POLICY=active on a dedicated one). SIZES="" or DIMS="": none of those.
+# SCALING (1): afterwards bench/thread_scaling.sh on the reference layouts (THREADS pinned
+# 1-thread runs at once against one THREADS-thread run, and the per-core ratios against
+# DualSPHysics), with the runtime's own OpenMP wait policy unless OMP_WAIT_POLICY was set by the
+# caller. SCALING=0: not.
 # Steps per size (timed / warm-up): 2e4 100/20, 2e5 20/5, 1e6 5/2 (3D 1e6: 3/1), references
 # 100/20 (2D) and 10/3 (3D). Each call is bounded by `timeout $LIMIT`; a call that fails or
 # times out is logged and skipped.
@@ -24,7 +28,9 @@ SIZES=${SIZES-"2e4 2e5 1e6"}
 DIMS=${DIMS-"2 3"}
 REFERENCE=${REFERENCE:-1}
 MODES=${MODES:-all}
+SCALING=${SCALING:-1}
 CASE3D=$ROOT/cases/dam_break_3d.toml
+CALLER_WAIT_POLICY=${OMP_WAIT_POLICY:-}
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 
 mkdir -p "$OUTDIR"
@@ -128,3 +134,9 @@ open(md_path, "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 EOF
 echo "# results: $CSV, $MD (log $LOG)"
+if [ "$SCALING" = 1 ]; then
+  echo "# threads against independent runs, and per core (bench/thread_scaling.sh)"
+  [ "$MODES" = all ] && SCALING_MODES="double single grid gridf" || SCALING_MODES=${MODES//,/ }
+  if [ -n "$CALLER_WAIT_POLICY" ]; then export OMP_WAIT_POLICY=$CALLER_WAIT_POLICY; else unset OMP_WAIT_POLICY; fi
+  BIN="$BIN" THREADS="$THREADS" MODES="$SCALING_MODES" bash "$ROOT/bench/thread_scaling.sh" "$OUTDIR"
+fi

@@ -39,8 +39,8 @@ class CellSorter {
     // Chunking depends on the thread count, the result does not (stable order is unique).
     const bool given = bounds && int(bounds->size()) == threads + 1 && bounds->front() == 0 && bounds->back() == n;
     const int chunks = given ? threads : std::max(1, std::min(threads, n / 4096 + 1));
-    hist_.assign(size_t(chunks) * size_t(ncells), 0);
-    start.assign(size_t(ncells) + 1, 0);
+    hist_.resize(size_t(chunks) * size_t(ncells));  // each chunk zeroes its own part (its thread's cache)
+    start.resize(size_t(ncells) + 1);                // the scan writes every entry
     perm.resize(size_t(n));
     if (!keys_out) keys_.resize(size_t(n));
     int32_t* const k = keys_out ? keys_out : keys_.data();
@@ -60,6 +60,7 @@ class CellSorter {
     auto cells_of = [&](int c) { return int(int64_t(ncells) * c / chunks); };
     auto histogram = [&](int c) {
       int32_t* h = hist_.data() + size_t(c) * ncells;
+      std::fill(h, h + ncells, 0);
       int bad = -1;
       for (int i = chunk_begin(c); i < chunk_begin(c + 1); ++i) {
         const int32_t ki = key(i);

@@ -204,13 +204,17 @@ INSTANTIATE_TEST_SUITE_P(Backends, ModeVsDouble, ::testing::ValuesIn(backend_com
 
 // The CPU backend's results do not depend on its thread count (its own property: the GPU's
 // counterpart is the emulated device's shuffled schedule, tests/backend/cuda_backend_test.cpp).
-TEST(CpuThreads, BitIdenticalForOneAndTwoThreads) {
+// The threads' shares move with their measured speeds from step to step (thread_partition.hpp);
+// 3 and 4 threads on this 2-core machine give shares that are uneven and change a lot.
+TEST(CpuThreads, BitIdenticalForOneToFourThreads) {
   const SolverSetup s = build_setup(read_case_string(small_dam_break_toml(12), "<test>"));
   for (const auto& prec : all_modes()) {
     const Snapshot a = run_steps(s, prec, 60, 0, 1);
-    const Snapshot b = run_steps(s, prec, 60, 0, 2);
-    EXPECT_EQ(a.pos, b.pos) << prec;
-    EXPECT_EQ(a.vel, b.vel) << prec;
-    EXPECT_EQ(a.rho, b.rho) << prec;
+    for (int threads = 2; threads <= 4; ++threads) {
+      const Snapshot b = run_steps(s, prec, 60, 0, threads);
+      EXPECT_EQ(a.pos, b.pos) << prec << ", " << threads << " threads";
+      EXPECT_EQ(a.vel, b.vel) << prec << ", " << threads << " threads";
+      EXPECT_EQ(a.rho, b.rho) << prec << ", " << threads << " threads";
+    }
   }
 }
