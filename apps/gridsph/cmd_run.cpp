@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <thread>
 
 #include "case/case_reader.hpp"
 #include "case/input_error.hpp"
@@ -81,9 +82,13 @@ void add_run_command(CLI::App& app) {
         lo[d] = cfg.domain.min[d] + cfg.origin[d];
         hi[d] = cfg.domain.max[d] + cfg.origin[d];
       }
+      // A CPU run with a thread on every core leaves the window no spare core.
+      const int cores = int(std::thread::hardware_concurrency());
+      const bool cores_busy = cfg.run.backend == "cpu" && (cfg.run.threads <= 0 || cfg.run.threads >= cores);
       try {
         live = view::LiveView::open(cfg.dim, lo, hi, fmt::format("gridsph run: {} [{}]", cfg.name, cfg.run.precision),
-                                    (std::filesystem::path(opt.out_dir) / "screenshots").string(), cfg.dx);
+                                    (std::filesystem::path(opt.out_dir) / "screenshots").string(), cfg.dx,
+                                    cores_busy);
       } catch (const view::ViewUnavailable& e) {
         throw InputError("gridsph run", 0, "--view", "", std::string("cannot open a window: ") + e.what());
       }

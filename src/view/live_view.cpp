@@ -46,9 +46,10 @@ LiveView::~LiveView() {
 
 std::unique_ptr<LiveView> LiveView::open(int dim, const double domain_min[3], const double domain_max[3],
                                          const std::string& title, const std::string& screenshot_dir,
-                                         double spacing) {
+                                         double spacing, bool cores_busy) {
   std::unique_ptr<LiveView> v(new LiveView());
   v->screenshot_dir_ = screenshot_dir;
+  v->draw_duty_ = cores_busy ? kDrawDutyBusy : kDrawDuty;
   std::exception_ptr err;
   v->thread_ = std::thread(&LiveView::window_main, v.get(), dim, domain_min, domain_max, title, spacing, &err);
   {
@@ -142,10 +143,10 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
   };
 
   // Pacing: at most kMaxFps pictures a second, and the window thread busy (taking in a frame and
-  // drawing it) at most kDrawDuty of the time, so that a software renderer sharing the CPU
+  // drawing it) at most draw_duty_ of the time, so that a software renderer sharing the CPU
   // cores with the solver slows it little.
   double busy_ema = 0;
-  auto min_interval = [&] { return std::max(1.0 / kMaxFps, busy_ema / kDrawDuty); };
+  auto min_interval = [&] { return std::max(1.0 / kMaxFps, busy_ema / draw_duty_); };
   try {
     for (;;) {
       {
@@ -289,7 +290,7 @@ void LiveView::submit(const Snapshot& s, const LiveStats& st) {
   cost_ema_ = snapshots_ == 1 ? cost : 0.8 * cost_ema_ + 0.2 * cost;
   if (step_ema_ > 0) {
     const double k_cost = std::ceil(cost_ema_ / (kBudget * step_ema_));
-    // no more snapshots than the window takes in (it paces itself: kMaxFps, kDrawDuty)
+    // no more snapshots than the window takes in (it paces itself: kMaxFps, draw_duty_)
     const double k_rate = std::ceil(std::max(1.0 / kMaxFps, min_interval_s_.load()) / step_ema_);
     k_ = int(std::clamp(std::max(k_cost, k_rate), 1.0, 1e7));
   }

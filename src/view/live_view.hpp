@@ -8,7 +8,8 @@
 // for drawing). How often: every k steps, k adapted from the measured cost of a snapshot and of
 // a step so that snapshots take at most kBudget (5 %) of the loop's time, and never more often
 // than the window takes them in (kMaxFps, and the window thread busy at most kDrawDuty of the
-// time: with a software renderer it shares the solver's cores; it also runs at a lower
+// time, kDrawDutyBusy when the solver's threads take every core: with a software renderer it
+// shares the solver's cores; it also runs at a lower
 // priority, kNice, and the solver's thread never wakes it). Keys: space pause/resume (the loop waits in
 // wait_while_paused()), s one step, q/Esc or closing the window stop the run as SIGINT does.
 #include <atomic>
@@ -44,14 +45,19 @@ class LiveView : public RunObserver {
   static constexpr double kBudget = 0.05;  // aim: snapshots cost <= 5 % of the loop (issue: < 10 %)
   static constexpr double kMaxFps = 30;
   static constexpr double kDrawDuty = 0.1;  // the window thread's share of a core, at most
+  // ... when the solver has a thread on every core. Its threads wait for each other at every
+  // loop's end, so whatever the window takes from one of them the whole step loses: at 0.1 the
+  // 2-thread solver lost 10.8 % on the 2-core machine (docs/view.md).
+  static constexpr double kDrawDutyBusy = 0.04;
   static constexpr int kNice = 10;          // the window thread's priority below the solver's
 
   // Opens the window on its own thread. Throws ViewUnavailable with a clear message when no
   // display can be opened (no DISPLAY, no X server, no GL 3.3). spacing: the case's dx (0: from
-  // the first frame). Screenshots taken with 'p' go into screenshot_dir.
+  // the first frame). Screenshots taken with 'p' go into screenshot_dir. cores_busy: the solver
+  // runs a thread on every core (the window then keeps to kDrawDutyBusy).
   static std::unique_ptr<LiveView> open(int dim, const double domain_min[3], const double domain_max[3],
                                         const std::string& title, const std::string& screenshot_dir,
-                                        double spacing = 0);
+                                        double spacing = 0, bool cores_busy = false);
   ~LiveView() override;
 
   bool wants_frame(long long step) override;
@@ -82,6 +88,7 @@ class LiveView : public RunObserver {
   std::vector<std::string> shots_;
   std::atomic<bool> stop_{false}, hold_{false}, force_{false}, pause_pending_{false}, inert_{false};
   std::atomic<double> min_interval_s_{0};  // the window's pacing: seconds between pictures
+  double draw_duty_ = kDrawDuty;            // set by open(), before the window thread starts
   LiveViewReport report_;
 
   // the loop's thread only
