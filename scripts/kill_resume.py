@@ -13,7 +13,7 @@ the paper's horizon:
 With --reference the uninterrupted run is an existing folder made with the same case and options
 (for example the grid run of a `gridsph compare`, whose runs are plain `run`s); without it the
 script makes one first (OUT_ref). The kills fall at uniform random fractions of the expected
-duration (the reference's loop time when known, else --duration), so that each kill loses the
+duration (the reference's wall time from run.json when known, else --duration), so that each kill loses the
 time since the last periodic checkpoint (time.checkpoint_interval) and nothing else.
 
 Compared byte for byte: gauges.csv, lost_particles.csv and every frame of the reference.
@@ -38,13 +38,15 @@ def compared_files(ref):
     return [n for n in names if os.path.exists(os.path.join(ref, n))]
 
 
-def differing_files(ref, out):
-    return [n for n in compared_files(ref)
+def differing_files(ref, out, names=None):
+    """The files of `names` (default: compared_files(ref)) that are missing in out or differ."""
+    return [n for n in (compared_files(ref) if names is None else names)
             if not os.path.exists(os.path.join(out, n)) or
             not filecmp.cmp(os.path.join(ref, n), os.path.join(out, n), shallow=False)]
 
 
-def loop_seconds(run_dir):
+def wall_seconds(run_dir):
+    """The whole run's wall time from run.json (wall_time_s.total): it sets when the kills fall."""
     try:
         with open(os.path.join(run_dir, "run.json")) as f:
             return float(json.load(f)["wall_time_s"]["total"])
@@ -109,7 +111,7 @@ def main():
             print("kill_resume: the uninterrupted run failed (exit %d)" % r.returncode, file=sys.stderr)
             return 1
         print("reference run: %.1f s" % (time.time() - t0))
-    duration = (loop_seconds(ref) if os.path.isdir(ref) else None) or a.duration
+    duration = (wall_seconds(ref) if os.path.isdir(ref) else None) or a.duration
     if not duration or duration <= 0:
         ap.error("no run.json in the reference with its wall time: give --duration")
     if os.path.exists(a.out):
@@ -126,11 +128,11 @@ def main():
 
 
 def report(ref, out):
-    diff = differing_files(ref, out)
     names = compared_files(ref)
     if not names:
         print("nothing to compare in %s" % ref)
         return 1
+    diff = differing_files(ref, out, names)
     if diff:
         print("DIFFERENT from %s: %s" % (ref, ", ".join(diff[:10])))
         return 1
