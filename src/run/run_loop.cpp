@@ -159,7 +159,8 @@ class TimeLoop {
     RunResult res;
     const long long step0 = ls_.step;
     double particle_steps = 0;
-    Progress progress(opt_.quiet || !group_.root(), opt_.progress_tty && isatty(STDERR_FILENO), cfg_.time.t_end);
+    Progress progress(opt_.quiet || !group_.root(), opt_.progress_tty && isatty(STDERR_FILENO), ls_.t,
+                      cfg_.time.t_end);
     const double ci = cfg_.time.checkpoint_interval;
     double next_checkpoint = ci > 0 ? (std::floor(ls_.t / ci) + 1) * ci : 0;
     const auto t_loop = Clock::now();
