@@ -27,6 +27,8 @@ struct GridFrame {
     for (int d = 0; d < D; ++d) c *= n[d];
     return c;
   }
+  // Cells with one index on the last axis (a row in 2D, a slab in 3D): the CPU's unit of work.
+  GRIDSPH_HD int64_t cells_per_layer() const { return cell_count() / n[D - 1]; }
   // Linear index, x fastest, so the three x-neighbours of a cell are adjacent in memory and a
   // row of candidate cells is one contiguous particle range.
   GRIDSPH_HD int32_t linear(const Vec<D, int32_t>& c) const {

@@ -49,7 +49,7 @@ class CpuSolver final : public SolverBase<P, D> {
     part_.update();
     sorter_.sort_keyed([f, g, lo, hi, lost_bin](int i) { return bin_of<P, D>(f, i, g, lo, hi, lost_bin); }, f.lin,
                        f.n, ncells_ + 1, threads_, fstart_, perm_, &part_.bounds());
-    const int64_t per_layer = cells_per_layer();
+    const int64_t per_layer = g_.cells_per_layer();
     part_.split(fstart_.data(), per_layer, g_.n[D - 1]);
     CellSorter::order_bins_by(f.id, fstart_, perm_, ncells_, ncells_ + 1);  // the lost particles' bin
     const int n = fstart_[size_t(ncells_)];  // the particles kept
@@ -194,11 +194,6 @@ class CpuSolver final : public SolverBase<P, D> {
     cpu::for_each_share(part_, [&](int t) {
       for (int i = part_.first(t); i < part_.first(t + 1); ++i) body(i);
     });
-  }
-  int64_t cells_per_layer() const {
-    int64_t per_layer = 1;
-    for (int d = 0; d < D - 1; ++d) per_layer *= g_.n[d];
-    return per_layer;
   }
 
   // ---- HaloStore: a decomposed run's exchange, on the live host arrays ------------------------

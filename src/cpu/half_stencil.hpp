@@ -95,8 +95,7 @@ inline CellRows<D> cell_rows(const GridFrame<D>& g, const Vec<D, int32_t>& c, co
 template <int D, class Body>
 inline void for_share_layers(const GridFrame<D>& g, const int32_t* start, const int32_t* wall_start,
                              ThreadPartition& part, int t, Body&& body) {
-  int64_t per_layer = 1;
-  for (int d = 0; d < D - 1; ++d) per_layer *= g.n[d];
+  const int64_t per_layer = g.cells_per_layer();
   const double t0 = omp_get_wtime();
   for (int layer = part.layer_begin(t); layer < part.layer_begin(t + 1); ++layer) {
     const int64_t c_end = (layer + 1) * per_layer;
@@ -121,10 +120,8 @@ inline void for_each_layer(const GridFrame<D>& g, const int32_t* start, const in
 template <int D, class Body>
 inline void for_each_layer(const GridFrame<D>& g, const int32_t* start, const int32_t* wall_start,
                            int threads, Body&& body) {
-  int64_t per_layer = 1;
-  for (int d = 0; d < D - 1; ++d) per_layer *= g.n[d];
   ThreadPartition part(threads);
-  part.split(start, per_layer, g.n[D - 1]);
+  part.split(start, g.cells_per_layer(), g.n[D - 1]);
   for_each_layer<D>(g, start, wall_start, part, body);
 }
 

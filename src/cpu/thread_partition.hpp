@@ -63,10 +63,6 @@ class ThreadPartition {
     layer_[size_t(threads_)] = layers;
     for (int t = 0; t <= threads_; ++t) first_[size_t(t)] = start[int64_t(layer_[size_t(t)]) * per_layer];
   }
-  // Equal shares of n particles, before any cell table exists (e.g. the first sort's key pass).
-  void split_evenly(int32_t n) {
-    for (int t = 0; t <= threads_; ++t) first_[size_t(t)] = int32_t(int64_t(n) * t / threads_);
-  }
   int layer_begin(int t) const { return layer_[size_t(t)]; }
   int32_t first(int t) const { return first_[size_t(t)]; }
   // The particle bounds of the shares, threads() + 1 entries.
