@@ -8,7 +8,7 @@ pkgs=(cmake ninja-build g++ pkg-config
       libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev
       python3-vtk9 python3-matplotlib
-      libglfw3-dev libepoxy-dev libimgui-dev libstb-dev xvfb xauth libgl1-mesa-dri xdotool
+      libglfw3-dev libepoxy-dev libimgui-dev libstb-dev xvfb xauth libgl1-mesa-dri libegl-mesa0 xdotool
       libopenmpi-dev openmpi-bin)
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"

@@ -16,6 +16,14 @@ target_compile_features(gridsph_cuda_emu_runtime PUBLIC cxx_std_20)
 target_link_libraries(gridsph_cuda_emu_runtime PRIVATE OpenMP::OpenMP_CXX)
 gridsph_warnings(gridsph_cuda_emu_runtime)
 
+# CUDA-OpenGL buffer interop (include/cuda_gl_interop.h), for builds with the live view: the GL
+# calls go through libepoxy, as the view's own do.
+if(GRIDSPH_VIEW)
+  add_library(gridsph_cuda_emu_gl STATIC gl_interop.cpp)
+  target_link_libraries(gridsph_cuda_emu_gl PUBLIC gridsph_cuda_emu_runtime PRIVATE PkgConfig::EPOXY)
+  gridsph_warnings(gridsph_cuda_emu_gl)
+endif()
+
 if(GRIDSPH_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
@@ -30,6 +38,13 @@ if(GRIDSPH_TESTS)
                         GTest::gtest_main)
   gridsph_warnings(gridsph_emu_runtime_tests)
   gtest_discover_tests(gridsph_emu_runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(TARGET gridsph_cuda_emu_gl)  # against Mesa's software GL through EGL (no display needed)
+    add_executable(gridsph_emu_gl_tests tests/emu_gl_interop_test.cpp)
+    target_link_libraries(gridsph_emu_gl_tests PRIVATE gridsph_cuda_emu_gl gridsph_core PkgConfig::EPOXY
+                          GTest::gtest_main)
+    gridsph_warnings(gridsph_emu_gl_tests)
+    gtest_discover_tests(gridsph_emu_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 
   # cuda/launch.cuh must compile under nvcc too (the GPU build), and the stand-in headers must
   # refuse to be part of one. Only compiled, never run: no GPU needed.

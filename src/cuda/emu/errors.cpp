@@ -62,6 +62,11 @@ const char* cudaGetErrorName(cudaError_t error) {
     case cudaErrorInvalidDeviceFunction: return "cudaErrorInvalidDeviceFunction";
     case cudaErrorNoDevice: return "cudaErrorNoDevice";
     case cudaErrorInvalidDevice: return "cudaErrorInvalidDevice";
+    case cudaErrorMapBufferObjectFailed: return "cudaErrorMapBufferObjectFailed";
+    case cudaErrorUnmapBufferObjectFailed: return "cudaErrorUnmapBufferObjectFailed";
+    case cudaErrorAlreadyMapped: return "cudaErrorAlreadyMapped";
+    case cudaErrorNotMapped: return "cudaErrorNotMapped";
+    case cudaErrorInvalidGraphicsContext: return "cudaErrorInvalidGraphicsContext";
     case cudaErrorInvalidResourceHandle: return "cudaErrorInvalidResourceHandle";
     case cudaErrorNotReady: return "cudaErrorNotReady";
     case cudaErrorIllegalAddress: return "cudaErrorIllegalAddress";
@@ -85,6 +90,11 @@ const char* cudaGetErrorString(cudaError_t error) {
     case cudaErrorInvalidDeviceFunction: return "invalid device function";
     case cudaErrorNoDevice: return "no CUDA-capable device is detected";
     case cudaErrorInvalidDevice: return "invalid device ordinal";
+    case cudaErrorMapBufferObjectFailed: return "OpenGL or DirectX buffer mapping failed";
+    case cudaErrorUnmapBufferObjectFailed: return "OpenGL or DirectX buffer unmapping failed";
+    case cudaErrorAlreadyMapped: return "resource already mapped";
+    case cudaErrorNotMapped: return "resource not mapped";
+    case cudaErrorInvalidGraphicsContext: return "invalid OpenGL or DirectX context";
     case cudaErrorInvalidResourceHandle: return "invalid resource handle";
     case cudaErrorNotReady: return "device not ready";
     case cudaErrorIllegalAddress: return "an illegal memory access was encountered";

@@ -48,6 +48,16 @@ cudaError_t cudaStreamSynchronize(cudaStream_t stream) {
   return gridsph_emu::detail::check_stream("cudaStreamSynchronize", stream);
 }
 
+// Work runs inside the call that enqueues it, so whatever the event marks is done already.
+cudaError_t cudaStreamWaitEvent(cudaStream_t stream, cudaEvent_t event, unsigned int flags) {
+  const char* op = "cudaStreamWaitEvent";
+  Device& d = device();
+  std::lock_guard lock(d.mutex);
+  if (!live_event(d, event)) return bad_event(op, event);
+  if (flags != 0) return fail(cudaErrorInvalidValue, op, "flags 0x%x: only 0 is supported", flags);
+  return gridsph_emu::detail::check_stream(op, stream);
+}
+
 // ---- events ----------------------------------------------------------------------------------
 
 cudaError_t cudaEventCreate(cudaEvent_t* event) { return cudaEventCreateWithFlags(event, cudaEventDefault); }
