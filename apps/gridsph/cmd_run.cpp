@@ -107,9 +107,10 @@ void add_run_command(CLI::App& app) {
       if (!rep.error.empty()) fmt::print(stderr, "gridsph: view: the window failed during the run: {}\n", rep.error);
       fmt::print(stderr,
                  "gridsph: view: {} pictures drawn ({:.1f} frames/s; the window could draw {:.1f}/s on {}); {} snapshots, "
-                 "the last every {} steps; snapshots took {:.2f} % of the loop's {:.2f} s\n",
+                 "the last every {} steps; snapshots took {:.2f} % of the loop's {:.2f} s; frames through the {}{}\n",
                  rep.frames_drawn, rep.fps, rep.draw_fps, rep.renderer, rep.snapshots, rep.k_final,
-                 100 * rep.solver_slowdown, rep.loop_s);
+                 100 * rep.solver_slowdown, rep.loop_s, rep.frames_path,
+                 rep.device_frames > 0 ? fmt::format(", {} of them written there", rep.device_frames) : "");
     }
 #endif
   });

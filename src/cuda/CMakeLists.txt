@@ -35,6 +35,18 @@ set(_emu_switch ${CMAKE_CURRENT_BINARY_DIR}/cuda_solver.emu.cpp)
 file(CONFIGURE OUTPUT ${_emu_switch} CONTENT
   "// Generated: src/cuda/cuda_solver.cu compiled as C++ against the emulated device.\n#include \"${CMAKE_CURRENT_SOURCE_DIR}/cuda_solver.cu\"\n")
 list(APPEND GRIDSPH_CUDA_EMU_WRAPPERS ${_emu_switch})
+# CUDA-OpenGL interop for the live view's device frames: the real one where the view is built
+# (its header needs GL), a stand-in that says it is not built otherwise.
+if(GRIDSPH_VIEW)
+  set(_gl_link ${CMAKE_CURRENT_BINARY_DIR}/gl_buffer_link.emu.cpp)
+  file(CONFIGURE OUTPUT ${_gl_link} CONTENT
+    "// Generated: src/cuda/gl_buffer_link.cu compiled as C++ against the emulated device.\n#include \"${CMAKE_CURRENT_SOURCE_DIR}/gl_buffer_link.cu\"\n")
+  set(GRIDSPH_CUDA_GL_SOURCE gl_buffer_link.cu)
+else()
+  set(_gl_link ${CMAKE_CURRENT_SOURCE_DIR}/gl_buffer_link_none.cpp)
+  set(GRIDSPH_CUDA_GL_SOURCE gl_buffer_link_none.cpp)
+endif()
+list(APPEND GRIDSPH_CUDA_EMU_WRAPPERS ${_gl_link})
 
 if(GRIDSPH_CUDA)
   if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
@@ -43,7 +55,7 @@ if(GRIDSPH_CUDA)
   endif()
   enable_language(CUDA)
   find_package(CUDAToolkit REQUIRED)
-  add_library(gridsph_cuda STATIC cuda_solver.cu ${GRIDSPH_CUDA_POLICY_SOURCES})
+  add_library(gridsph_cuda STATIC cuda_solver.cu ${GRIDSPH_CUDA_GL_SOURCE} ${GRIDSPH_CUDA_POLICY_SOURCES})
   set_target_properties(gridsph_cuda PROPERTIES
     CUDA_STANDARD 17
     CUDA_STANDARD_REQUIRED ON
@@ -74,6 +86,9 @@ if(GRIDSPH_CUDA_EMULATION)
   add_library(gridsph_cuda_emu STATIC ${GRIDSPH_CUDA_EMU_WRAPPERS})
   target_include_directories(gridsph_cuda_emu PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(gridsph_cuda_emu PUBLIC gridsph_cuda_emu_runtime fmt::fmt OpenMP::OpenMP_CXX)
+  if(GRIDSPH_VIEW)
+    target_link_libraries(gridsph_cuda_emu PUBLIC gridsph_cuda_emu_gl)
+  endif()
   gridsph_warnings(gridsph_cuda_emu)
   if(GRIDSPH_NATIVE)
     target_compile_options(gridsph_cuda_emu PRIVATE -march=native)

@@ -30,6 +30,7 @@
 #include "cuda/cuda_factories.hpp"
 #include "cuda/cuda_kernels.cuh"
 #include "cuda/device_buffer.cuh"
+#include "cuda/device_frames.cuh"
 #include "cuda/event_clock.cuh"
 #include "cuda/halo_kernels.cuh"
 #include "cuda/launch.cuh"
@@ -120,6 +121,15 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   CudaSolver& operator=(const CudaSolver&) = delete;
 
   std::string backend() const override { return "cuda"; }
+
+  // The live view's frames on the device (cuda/device_frames.cuh), made on first use. A process
+  // of a decomposed run hands its frames over through the host.
+  DeviceFrameSource* device_frames() override {
+    if (this->decomposed()) return nullptr;
+    if (!frames_)
+      frames_ = std::make_unique<CudaFrameSource<P, D>>([this] { return fluid(); }, b_.view(), g_, stream, cap_);
+    return frames_.get();
+  }
 
  private:
   static int bits_for(uint64_t max_value) {
@@ -441,6 +451,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   DeviceBuffer<uint64_t> keys_, keys_sorted_;
   DeviceBuffer<Real> dt_min_;
   DeviceBuffer<unsigned char> temp_;  // CUB temporary storage (sort and reduction)
+  std::unique_ptr<CudaFrameSource<P, D>> frames_;  // last: it goes first
 };
 
 }  // namespace

@@ -17,6 +17,8 @@ struct LiveStats {
   long long particles_lost = 0;  // fluid particles removed so far (lost_particles.csv)
 };
 
+class DeviceFrameSource;  // model/device_frames.hpp
+
 class RunObserver {
  public:
   virtual ~RunObserver() = default;
@@ -29,6 +31,14 @@ class RunObserver {
   virtual void wait_while_paused() = 0;
   // True once the observer asks the run to stop (then treated as an interrupt).
   virtual bool stop_requested() const = 0;
+
+  // Frames on the device (model/device_frames.hpp). The loop offers its solver's source before
+  // the first step (null: it has none) and withdraws it (null again) before the solver goes;
+  // the withdrawal returns once the observer no longer uses it. While the observer says
+  // takes_device_frames(), a frame it wants goes to submit_staged() instead of submit().
+  virtual void offer_device_frames(DeviceFrameSource*) {}
+  virtual bool takes_device_frames() const { return false; }
+  virtual void submit_staged(const LiveStats&) {}
 };
 
 }  // namespace gridsph

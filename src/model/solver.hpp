@@ -14,7 +14,8 @@
 
 namespace gridsph {
 
-class ParticleExchange;  // particles/particle_exchange.hpp
+class ParticleExchange;   // particles/particle_exchange.hpp
+class DeviceFrameSource;  // model/device_frames.hpp
 
 // Wall-clock seconds spent in each phase since construction (or the last reset).
 struct PhaseTimes {
@@ -77,6 +78,10 @@ class Solver {
   // (cell_lo, ncell, own_lo/own_hi) and the boundary particles in them. Fluid particles stay;
   // the next exchange sends those now outside to their owners.
   virtual void regrid(const SolverSetup& local) = 0;
+
+  // A backend whose particles live on a GPU may hand the live view its frames on the device
+  // (model/device_frames.hpp); null: frames go through snapshot(). Owned by the solver.
+  virtual DeviceFrameSource* device_frames() { return nullptr; }
 
   virtual PhaseTimes times() const = 0;
   virtual void reset_times() = 0;

@@ -147,6 +147,23 @@ class RunOutputs {
 // The time loop of Fig. 1 from the state `ls` until t_end, an interruption or a failure. Every
 // process of a decomposed run runs it in step: the time step is reduced over them, and each
 // decision to stop is taken together.
+// The solver's device frames (model/device_frames.hpp), offered to the observer for as long as
+// the loop runs: withdrawn on every way out, before the solver is destroyed.
+class DeviceFramesOffer {
+ public:
+  DeviceFramesOffer(RunObserver* o, Solver& s) : o_(o) {
+    if (o_) o_->offer_device_frames(s.device_frames());
+  }
+  ~DeviceFramesOffer() {
+    if (o_) o_->offer_device_frames(nullptr);
+  }
+  DeviceFramesOffer(const DeviceFramesOffer&) = delete;
+  DeviceFramesOffer& operator=(const DeviceFramesOffer&) = delete;
+
+ private:
+  RunObserver* o_;
+};
+
 class TimeLoop {
  public:
   TimeLoop(const CaseConfig& cfg, const RunOptions& opt, Solver& solver, RunOutputs& out, LoopState& ls,
@@ -165,6 +182,7 @@ class TimeLoop {
     double next_checkpoint = ci > 0 ? (std::floor(ls_.t / ci) + 1) * ci : 0;
     const auto t_loop = Clock::now();
     double dt_first = 0;
+    const DeviceFramesOffer offer(opt_.observer, solver_);  // withdrawn before the solver goes
     try {
       for (;;) {
         // Periodic checkpoint, taken where an interrupt's would be (before begin_step).
@@ -310,14 +328,18 @@ class TimeLoop {
   void observe(bool force, bool snap_is_current, long long step0, Clock::time_point t_loop) {
     RunObserver* o = opt_.observer;
     if (!o || !(force || o->wants_frame(ls_.step))) return;
+    const double el = since(t_loop);
+    const LiveStats st{ls_.t, ls_.step, el > 0 ? double(ls_.step - step0) / el : 0, ls_.lost};
+    if (o->takes_device_frames()) {  // staged on the device, no copy to the host
+      o->submit_staged(st);
+      return;
+    }
     if (!snap_is_current) {
       solver_.snapshot(view_snap_);
       view_snap_.t = ls_.t;
       view_snap_.step = ls_.step;
     }
-    const double el = since(t_loop);
-    o->submit(snap_is_current ? snap_ : view_snap_,
-              LiveStats{ls_.t, ls_.step, el > 0 ? double(ls_.step - step0) / el : 0, ls_.lost});
+    o->submit(snap_is_current ? snap_ : view_snap_, st);
   }
 
   const CaseConfig& cfg_;

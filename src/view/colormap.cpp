@@ -111,7 +111,6 @@ const std::array<std::array<uint8_t, 3>, 256> kViridis = {{
 }};
 
 FieldRange field_range(ColorField f, const float* values, size_t n, size_t stride) {
-  FieldRange r;
   double lo = INFINITY, hi = -INFINITY;
   for (size_t i = 0; i < n; ++i) {
     const double v = values[i * stride];
@@ -119,6 +118,11 @@ FieldRange field_range(ColorField f, const float* values, size_t n, size_t strid
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
+  return field_range(f, lo, hi);
+}
+
+FieldRange field_range(ColorField f, double lo, double hi) {
+  FieldRange r;
   if (!(lo <= hi)) lo = hi = 0;
   if (f != ColorField::density) lo = 0;
   if (!(hi > lo)) hi = lo + 1;

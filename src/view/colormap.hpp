@@ -32,6 +32,8 @@ struct FieldRange {
 };
 // The range over values[0 .. n) by the rule above (lo = 0 unless f is density).
 FieldRange field_range(ColorField f, const float* values, size_t n, size_t stride);
+// The same rule from the min and max of the finite values (lo > hi: there were none).
+FieldRange field_range(ColorField f, double min_value, double max_value);
 
 // Colour of value v in [lo, hi] by the rule above (the colour bar and the tests use it).
 std::array<uint8_t, 3> color_of(double v, const FieldRange& r);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <future>
 
@@ -11,6 +12,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include "model/device_frames.hpp"
 #include "view/viewer.hpp"
 #include "view/window.hpp"
 
@@ -91,6 +93,68 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
 
   auto front = std::make_unique<Frame>();
   bool have = false;
+  // Device frames: the window's side (model/device_frames.hpp). shown_st: the stats of the frame
+  // on show when it came from the device (front->st otherwise).
+  bool on_device = false, interop_failed = false;
+  LiveStats shown_st;
+  auto let_go = [&] {  // unregister the buffer; the loop's withdrawal waits for this
+    if (on_device) viewer->detach_device();
+    on_device = false;
+    device_on_ = false;
+  };
+  auto try_attach = [&] {
+    DeviceFrameSource* src;
+    {
+      std::lock_guard lk(m_);
+      src = withdraw_ ? nullptr : offered_;
+    }
+    if (!src || on_device || interop_failed || !viewer->has_frame()) return;
+    if (const char* e = std::getenv("GRIDSPH_VIEW_INTEROP"); e && std::string(e) == "0") {
+      interop_failed = true;
+      fmt::print(stderr, "gridsph: view: frames go through the host (GRIDSPH_VIEW_INTEROP=0)\n");
+      return;
+    }
+    try {
+      viewer->attach_device(src);
+      on_device = true;
+      report_.frames_path = "device (CUDA-OpenGL interop)";
+      device_on_.store(true, std::memory_order_release);
+      fmt::print(stderr, "gridsph: view: frames stay on the device (CUDA-OpenGL interop)\n");
+    } catch (const std::exception& e) {
+      interop_failed = true;
+      fmt::print(stderr, "gridsph: view: CUDA-OpenGL interop not available ({}): frames go through the host\n",
+                 e.what());
+    }
+  };
+  auto take_device = [&] {
+    if (!on_device) return false;
+    try {
+      LiveStats st;
+      if (!viewer->show_device_frame(st)) return false;
+      shown_st = st;
+      ++report_.device_frames;
+      return true;
+    } catch (const std::exception& e) {  // back to the host path for the rest of the run
+      fmt::print(stderr, "gridsph: view: a device frame failed ({}): frames go through the host\n", e.what());
+      interop_failed = true;
+      let_go();
+      return false;
+    }
+  };
+  auto serve_withdrawal = [&] {
+    {
+      std::lock_guard lk(m_);
+      if (!withdraw_ || offered_ == nullptr) return;
+    }
+    take_device();  // the last staged frame, before the source goes
+    let_go();
+    {
+      std::lock_guard lk(m_);
+      offered_ = nullptr;
+      withdraw_ = false;
+    }
+    cv_.notify_all();
+  };
   const auto t_open = Clock::now();
   auto last_draw = t_open - std::chrono::seconds(1);
   double draw_s = 0;
@@ -101,10 +165,11 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
     OverlayInfo info;
     info.title = title;
     if (have) {
-      info.t = front->st.t;
-      info.step = front->st.step;
-      info.steps_per_s = front->st.steps_per_s;
-      info.lost = front->st.particles_lost;
+      const LiveStats& st = shown_st;
+      info.t = st.t;
+      info.step = st.step;
+      info.steps_per_s = st.steps_per_s;
+      info.lost = st.particles_lost;
     }
     const double open_s = secs(Clock::now() - t_open);
     info.fps = open_s > 0 ? double(drawn) / open_s : 0;
@@ -195,10 +260,16 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
       const auto t0 = Clock::now();
       const bool due = secs(t0 - last_draw) >= min_interval() || !shots.empty() || hold_;
       bool took = false;
-      if (due && take_fresh()) {
+      serve_withdrawal();
+      // A host frame handed over before the loop saw that the window takes device frames is
+      // dropped: uploading it would replace the storage of the buffer the device writes.
+      if (due && take_fresh() && !on_device) {
         viewer->show(front->vf);
+        shown_st = front->st;
         have = took = true;
+        try_attach();
       }
+      if (due && !took && take_device()) have = took = true;
       if (took || viewer->needs_redraw() || !shots.empty() || secs(Clock::now() - last_draw) > 1.0) {
         draw(shots);
         const double busy = secs(Clock::now() - t0);
@@ -207,14 +278,22 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
       }
     }
     // closing: the last frame handed over, and the screenshots asked for
+    serve_withdrawal();
     const auto shots = take_shots();
     if (take_fresh()) {
+      if (viewer->device_attached()) let_go();  // a host frame after device ones: the buffer is the host's again
       viewer->show(front->vf);
+      shown_st = front->st;
       have = true;
     }
     draw(shots);
+    let_go();
   } catch (const std::exception& e) {
     // The window failed mid-run: the run goes on unwatched.
+    try {
+      let_go();
+    } catch (...) {
+    }
     report_.error = e.what();
     inert_ = true;
     hold_ = false;
@@ -230,6 +309,7 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
     std::lock_guard lk(m_);
     alive_ = false;
   }
+  cv_.notify_all();  // a withdrawal waiting for the window
   viewer.reset();
 }
 
@@ -262,11 +342,41 @@ void LiveView::submit(const Snapshot& s, const LiveStats& st) {
   back_->vf.snap.t = st.t;
   back_->vf.snap.step = st.step;
   back_->st = st;
-  bool paused;
   {
     std::lock_guard lk(m_);
     std::swap(back_, ready_);
     fresh_ = true;
+  }
+  handed_over(st, t0);
+}
+
+void LiveView::submit_staged(const LiveStats& st) {
+  if (inert_.load(std::memory_order_relaxed) || !source_) return;
+  const auto t0 = frame_open_ ? frame_t0_ : Clock::now();
+  source_->stage(st);  // the window takes it from the source's own triple buffer
+  handed_over(st, t0);
+}
+
+void LiveView::offer_device_frames(DeviceFrameSource* src) {
+  std::unique_lock lk(m_);
+  if (src) {
+    offered_ = source_ = src;
+    withdraw_ = false;
+    return;
+  }
+  if (!offered_) return;
+  // The window writes the last staged frame and lets go of the source before the solver goes.
+  withdraw_ = true;
+  if (alive_) Window::wake();
+  cv_.wait(lk, [&] { return offered_ == nullptr || !alive_; });
+  offered_ = source_ = nullptr;
+  device_on_ = false;
+}
+
+void LiveView::handed_over(const LiveStats& st, Clock::time_point t0) {
+  bool paused;
+  {
+    std::lock_guard lk(m_);
     if (pause_pending_) {
       pause_pending_ = false;
       paused_ = true;

@@ -38,6 +38,8 @@ struct LiveViewReport {
   double loop_s = 0;            // the loop's time while watched (pauses left out)
   std::string renderer;         // GL_RENDERER
   std::string error;            // set when the window failed during the run (the run went on)
+  std::string frames_path = "host";  // "device (CUDA-OpenGL interop)" once the window took device frames
+  long long device_frames = 0;  // pictures of frames written on the device
 };
 
 class LiveView : public RunObserver {
@@ -62,6 +64,13 @@ class LiveView : public RunObserver {
 
   bool wants_frame(long long step) override;
   void submit(const Snapshot& s, const LiveStats& st) override;
+  // Device frames (model/device_frames.hpp): the window registers its vertex buffer with the
+  // source once it has shown the first frame (from the host: it fixes the framing); from then on
+  // frames are staged on the device. Where interop is not available the view stays on the host
+  // path and says so. Withdrawing (null) waits until the window no longer uses the source.
+  void offer_device_frames(DeviceFrameSource* src) override;
+  bool takes_device_frames() const override { return device_on_.load(std::memory_order_acquire); }
+  void submit_staged(const LiveStats& st) override;
   void wait_while_paused() override;
   bool stop_requested() const override { return stop_.load(std::memory_order_relaxed); }
   // Taken by the window thread at its next picture (at the latest when closing).
@@ -76,6 +85,8 @@ class LiveView : public RunObserver {
                    std::exception_ptr* open_error);
 
   using Clock = std::chrono::steady_clock;
+  // After a frame was handed over (host or device) at t0: pause bookkeeping and the next k.
+  void handed_over(const LiveStats& st, Clock::time_point t0);
   std::thread thread_;
   std::string screenshot_dir_;
 
@@ -86,6 +97,10 @@ class LiveView : public RunObserver {
   bool fresh_ = false, closing_ = false, alive_ = false, opened_ = false, paused_ = false;
   int step_tokens_ = 0;
   std::vector<std::string> shots_;
+  DeviceFrameSource* offered_ = nullptr;  // the loop's device frames, until withdrawn
+  bool withdraw_ = false;                 // the loop asks the window to let go of offered_
+  DeviceFrameSource* source_ = nullptr;   // the loop's thread: what submit_staged() stages into
+  std::atomic<bool> device_on_{false};    // the window writes device frames
   std::atomic<bool> stop_{false}, hold_{false}, force_{false}, pause_pending_{false}, inert_{false};
   std::atomic<double> min_interval_s_{0};  // the window's pacing: seconds between pictures
   double draw_duty_ = kDrawDuty;            // set by open(), before the window thread starts

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "view/png_writer.hpp"
 #include "view/renderer.hpp"
@@ -101,6 +102,7 @@ std::vector<Viewer::Action> Viewer::take_actions() {
 }
 
 void Viewer::show(const ViewFrame& f) {
+  if (device_) throw std::logic_error("view: a host frame while the vertex buffer is the device's");
   frame_.snap.dim = f.snap.dim;
   frame_.snap.t = f.snap.t;
   frame_.snap.step = f.snap.step;
@@ -134,13 +136,55 @@ void Viewer::show(const ViewFrame& f) {
     has_frame_ = true;
   }
   if (field_ == ColorField::distance && frame_.distance.empty()) field_ = ColorField::speed;
+  device_shown_ = false;
   refill();
+}
+
+namespace {
+VertexValue vertex_value(ColorField f) {
+  switch (f) {
+    case ColorField::pressure: return VertexValue::pressure;
+    case ColorField::density: return VertexValue::density;
+    default: return VertexValue::speed;  // distance: a compare folder's, never a live run's
+  }
+}
+}  // namespace
+
+void Viewer::attach_device(DeviceFrameSource* src) {
+  if (!has_frame_) throw std::logic_error("view: device frames before the first frame fixed the view");
+  const size_t n = src->max_particles();
+  src->attach(renderer_->reserve(n), n * kFloatsPerVertex * sizeof(float));
+  device_ = src;
+}
+
+bool Viewer::show_device_frame(LiveStats& stats) {
+  if (!device_) return false;
+  DeviceFrame df;
+  if (!device_->write_vertices(vertex_value(field_), origin_, true, df)) return false;
+  renderer_->set_counts(df.n_fluid, df.n_boundary);
+  range_ = field_range(field_, df.lo, df.hi);
+  stats = df.stats;
+  device_shown_ = dirty_ = true;
+  return true;
+}
+
+void Viewer::detach_device() {
+  if (!device_) return;
+  DeviceFrameSource* src = device_;
+  device_ = nullptr;
+  src->detach();
 }
 
 void Viewer::set_field(ColorField f) {
   if (f == ColorField::distance && (!has_frame_ || frame_.distance.empty())) return;
+  if (device_shown_ && !device_) return;  // the device frame on show can no longer be rewritten
   field_ = f;
-  if (has_frame_) refill();
+  DeviceFrame df;
+  if (device_shown_) {  // the frame on show, written again in the new colouring
+    if (device_->write_vertices(vertex_value(field_), origin_, false, df)) range_ = field_range(field_, df.lo, df.hi);
+  } else if (has_frame_) {
+    refill();
+  }
   dirty_ = true;
 }
 
@@ -168,9 +212,9 @@ void Viewer::draw(OverlayInfo info, ReplayControls* replay) {
   }
   info.field = field_;
   info.range = range_;
-  info.particles = has_frame_ ? frame_.snap.size() : 0;
+  info.particles = has_frame_ ? renderer_->particles() : 0;
   info.show_boundary = show_boundary_;
-  if (has_frame_ && info.lost == 0) info.lost = count_outside(frame_.snap, domain_lo_, domain_hi_);
+  if (has_frame_ && !device_shown_ && info.lost == 0) info.lost = count_outside(frame_.snap, domain_lo_, domain_hi_);
   overlay_->build(info, replay, w, h);
   target_->bind();
   glViewport(0, 0, w, h);

@@ -8,6 +8,7 @@
 
 #include <cstddef>  // snapshot.hpp uses size_t
 
+#include "model/device_frames.hpp"
 #include "model/snapshot.hpp"
 #include "view/camera.hpp"
 #include "view/colormap.hpp"
@@ -37,6 +38,15 @@ class Viewer {
   void show(const ViewFrame& f);
   bool has_frame() const { return has_frame_; }
   const ViewFrame& frame() const { return frame_; }
+  // Frames on the device (model/device_frames.hpp), once show() has fixed the framing: registers
+  // the vertex buffer with `src` (throws std::runtime_error where interop is not available).
+  void attach_device(DeviceFrameSource* src);
+  // The newest staged frame written into the vertex buffer; false when there was none. stats:
+  // what the loop said of it.
+  bool show_device_frame(LiveStats& stats);
+  // Back to host frames (the vertices written last stay on show until the next show()).
+  void detach_device();
+  bool device_attached() const { return device_ != nullptr; }
   void set_field(ColorField f);
   ColorField field() const { return field_; }
 
@@ -67,6 +77,8 @@ class Viewer {
   double origin_[3] = {0, 0, 0};
   ViewFrame frame_;
   bool has_frame_ = false, show_boundary_ = true, dirty_ = true;
+  DeviceFrameSource* device_ = nullptr;
+  bool device_shown_ = false;  // the buffer holds a device frame, not frame_'s vertices
   ColorField field_ = ColorField::speed;
   FieldRange range_;
   std::vector<float> verts_;

@@ -264,31 +264,48 @@ def test_gauges_bit_identical_with_and_without_view():
         assert filecmp.cmp(os.path.join(plain, "frames", f), os.path.join(viewed, "frames", f), shallow=False), f
 
 
-def test_cuda_backend_view_through_the_host_emulated_device():
-    # The CUDA backend's snapshots reach the window through the host (no CUDA-OpenGL interop in
-    # this build): the live view of a run on the emulated device, and the same gauges without it.
+def test_cuda_backend_view_device_and_host_paths_emulated_device():
+    # The CUDA backend's live view on the emulated device, both ways a frame can reach the window:
+    # staged and written into the GL vertex buffer on the device (CUDA-OpenGL interop, the
+    # emulator's map/unmap of src/cuda/emu/gl_interop.cpp), and through the host
+    # (GRIDSPH_VIEW_INTEROP=0). Same gauges as without the view, and the same last picture from
+    # both paths, pixel for pixel (the vertices are the same floats).
     fail_if_no_view()
     assert EMU and os.path.exists(EMU), "GRIDSPH_EMULATED_BIN is not set: the build has no emulated device"
-    env0 = dict(os.environ, GRIDSPH_EMU_PROTECT="0")
     plain = os.path.join(TMP, "cuda_plain")
-    viewed = os.path.join(TMP, "cuda_viewed")
-    shot = os.path.join(TMP, "cuda_live.png")
     cuda = ["--backend", "cuda", "--set", "time.t_end=0.01"] + SHORT[2:]
-    r = subprocess.run([EMU, "run", "--out", plain] + cuda, capture_output=True, text=True, env=env0, timeout=600)
+    r = subprocess.run([EMU, "run", "--out", plain] + cuda, capture_output=True, text=True,
+                       env=dict(os.environ, GRIDSPH_EMU_PROTECT="0"), timeout=600)
     assert r.returncode == 0, r.stderr
+    shots = {}
     with xvfb() as env:
-        env = dict(env, GRIDSPH_EMU_PROTECT="0")
-        r = subprocess.run([EMU, "run", "--view", "--view-screenshot", shot, "--out", viewed] + cuda,
-                           capture_output=True, text=True, env=env, timeout=600)
-    assert r.returncode == 0, (r.returncode, r.stderr)
-    assert json.load(open(os.path.join(viewed, "run.json")))["backend"] == "cuda"
-    assert filecmp.cmp(os.path.join(plain, "gauges.csv"), os.path.join(viewed, "gauges.csv"), shallow=False), \
-        "gauges.csv differs with --view on the CUDA backend"
-    img = read_png(shot)
-    first = read_frame(os.path.join(viewed, "frames", "frame_000000.vtp"))
+        for path, extra in (("device", {}), ("host", {"GRIDSPH_VIEW_INTEROP": "0"})):
+            viewed = os.path.join(TMP, f"cuda_viewed_{path}")
+            shots[path] = os.path.join(TMP, f"cuda_live_{path}.png")
+            # device-memory protection on for the device path: host code touching the staged
+            # frames or the mapped buffer would fault
+            run_env = dict(env, **extra) if path == "device" else dict(env, GRIDSPH_EMU_PROTECT="0", **extra)
+            r = subprocess.run([EMU, "run", "--view", "--view-screenshot", shots[path], "--out", viewed] + cuda,
+                               capture_output=True, text=True, env=run_env, timeout=600)
+            assert r.returncode == 0, (path, r.returncode, r.stderr)
+            assert json.load(open(os.path.join(viewed, "run.json")))["backend"] == "cuda"
+            assert filecmp.cmp(os.path.join(plain, "gauges.csv"), os.path.join(viewed, "gauges.csv"), shallow=False), \
+                f"gauges.csv differs with --view on the CUDA backend ({path} path)"
+            if path == "device":
+                assert "frames stay on the device (CUDA-OpenGL interop)" in r.stderr, r.stderr
+                assert "of them written there" in r.stderr, r.stderr
+            else:
+                assert "frames through the host" in r.stderr and "written there" not in r.stderr, r.stderr
+    img = read_png(shots["device"])
+    first = read_frame(os.path.join(TMP, "cuda_viewed_device", "frames", "frame_000000.vtp"))
     col, row, sc, wp = framing(first["pos"], img.shape[1], img.shape[0])
     water = img[int(math.ceil(row(2 * A - 2 * DX))):int(row(2 * DX)), int(math.ceil(col(2 * DX))):int(col(A - 2 * DX))]
     assert water.size > 1000 * 3 and coloured(water).mean() > 0.99, "the water column is not drawn"
+    host = read_png(shots["host"])
+    assert host.shape == img.shape
+    plot = slice(0, img.shape[1] - PANEL)  # the panel shows steps/s, which differ between runs
+    differ = (img[:, plot] != host[:, plot]).any(axis=2).sum()
+    assert differ == 0, f"{differ} pixels of the plot differ between the device and the host path"
 
 
 def test_compare_folder_coloured_by_distance():
