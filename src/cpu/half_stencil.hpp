@@ -146,24 +146,32 @@ inline void density_half(int i, const CellRows<D>& rows, const FluidView<P, D>& 
   const auto kern = k.kernel;
   const Real far = Real(4) * kern.support2;
   Real mine[W] = {};
+  Real lane_r2[W];  // per lane: r^2 of its candidate (for_row_chunks_near's first pass)
+  auto near = [&](const auto& x, const auto& cell, int l, int j) {
+    const auto rij = P::pair_vector(pi, P::template load<D>(x, cell, j), g);
+    lane_r2[l] = dot(rij, rij);
+    return lane_r2[l] < kern.support2;
+  };
   auto fluid = [&](int jb, int je, Real* out) {
-    for_row_chunks<W>(jb, je, f.n, [&](int l, int j, bool valid) {
-      const auto rij = P::pair_vector(pi, P::template load<D>(f.x, f.cell, j), g);
-      const Real r2 = valid ? dot(rij, rij) : far;
-      const Real w = kern.w(r2);
-      mine[l] += w;
-      if (valid) out[j] += w;
-    });
+    for_row_chunks_near<W>(
+        jb, je, f.n, [&](int l, int j) { return near(f.x, f.cell, l, j); },
+        [&](int l, int j, bool valid) {
+          const Real r2 = valid ? lane_r2[l] : far;
+          const Real w = kern.w(r2);
+          mine[l] += w;
+          if (valid) out[j] += w;
+        });
   };
   fluid(i + 1, rows.own_end, sum.own);
   for (int r = 0; r < rows.rest.count; ++r)
     fluid(rows.rest.begin[r], rows.rest.end[r], sum.target(rows.rest.next_layer[r]));
   for (int r = 0; r < rows.wall.count; ++r)
-    for_row_chunks<W>(rows.wall.begin[r], rows.wall.end[r], b.n, [&](int l, int j, bool valid) {
-      const auto rij = P::pair_vector(pi, P::template load<D>(b.x, b.cell, j), g);
-      const Real r2 = valid ? dot(rij, rij) : far;
-      mine[l] += kern.w(r2);
-    });
+    for_row_chunks_near<W>(
+        rows.wall.begin[r], rows.wall.end[r], b.n, [&](int l, int j) { return near(b.x, b.cell, l, j); },
+        [&](int l, int, bool valid) {
+          const Real r2 = valid ? lane_r2[l] : far;
+          mine[l] += kern.w(r2);
+        });
   sum.own[i] += lane_sum<W>(mine);
 }
 
@@ -184,13 +192,24 @@ inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
   const Real far = Real(4) * k.kernel.support2;
   Real mine[D][W] = {};
   Real mine_mu[W] = {};
+  // per lane: the pair vector of its candidate and r^2 (for_row_chunks_near's first pass)
+  Real lane_r[D][W], lane_r2[W];
+  const Real wall_reach2 = gmax(k.kernel.support2, k.wall.r0sq);
+  auto near = [&](const auto& x, const auto& cell, int l, int j, Real reach2) {
+    const auto rij = P::pair_vector(me.pos, P::template load<D>(x, cell, j), g);
+    for (int d = 0; d < D; ++d) lane_r[d][l] = rij[d];
+    lane_r2[l] = dot(rij, rij);
+    return lane_r2[l] < reach2;
+  };
   auto fluid = [&](int jb, int je, bool next_layer) {
     Real* out[D];
     for (int d = 0; d < D; ++d) out[d] = acc[d].target(next_layer);
     Real* const out_mu = mu.target(next_layer);
-    for_row_chunks<W>(jb, je, f.n, [&](int l, int j, bool valid) {
-      const auto rij = P::pair_vector(me.pos, P::template load<D>(f.x, f.cell, j), g);
-      const Real r2 = valid ? dot(rij, rij) : far;
+    for_row_chunks_near<W>(jb, je, f.n, [&](int l, int j) { return near(f.x, f.cell, l, j, k.kernel.support2); },
+                           [&](int l, int j, bool valid) {
+      Vec<D, Real> rij;
+      for (int d = 0; d < D; ++d) rij[d] = lane_r[d][l];
+      const Real r2 = valid ? lane_r2[l] : far;
       Real vr = Real(0);
       for (int d = 0; d < D; ++d) vr += Real(me.v[d] - f.v[d][j]) * rij[d];
       Real s, amu;
@@ -207,9 +226,12 @@ inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
   for (int r = 0; r < rows.rest.count; ++r)
     fluid(rows.rest.begin[r], rows.rest.end[r], rows.rest.next_layer[r]);
   for (int r = 0; r < rows.wall.count; ++r)
-    for_row_chunks<W>(rows.wall.begin[r], rows.wall.end[r], b.n, [&](int l, int j, bool valid) {
-      const auto rij = P::pair_vector(me.pos, P::template load<D>(b.x, b.cell, j), g);
-      const Real r2 = valid ? dot(rij, rij) : far;
+    for_row_chunks_near<W>(rows.wall.begin[r], rows.wall.end[r], b.n,
+                           [&](int l, int j) { return near(b.x, b.cell, l, j, wall_reach2); },
+                           [&](int l, int, bool valid) {
+      Vec<D, Real> rij;
+      for (int d = 0; d < D; ++d) rij[d] = lane_r[d][l];
+      const Real r2 = valid ? lane_r2[l] : far;
       Real vr = Real(0);
       for (int d = 0; d < D; ++d) vr += Real(me.v[d]) * rij[d];
       Real s, amu;

@@ -37,6 +37,32 @@ inline void for_row_chunks(int b, int e, int n, Pair&& pair) {
   for (int j = jb; j < e; ++j) pair(j - jb, j, true);  // e - jb < W here
 }
 
+// The same, skipping the chunks where no valid lane is within reach. near(l, j) computes what
+// lane l needs of candidate j (the pair vector; the caller keeps it per lane) and says whether j
+// is within reach (r < 2h, or the wall force's r0). pair(l, j, valid) then runs only for the
+// chunks with a lane within reach; in the tail, only for the candidates within reach.
+//
+// Results are those of for_row_chunks bit for bit: a candidate out of reach adds exact zeros
+// (W, grad W, the wall force and |mu| are 0 there), and every accumulator starts at +0 and is
+// never -0 (+0 + -0 = +0, and x + -x = +0 in round-to-nearest), so x + 0 = x and x - 0 = x for
+// all of them. (A non-finite neighbour out of reach no longer turns the sum into NaN; the GPU's
+// loop skips those candidates too.) About half the candidates of a half stencil are out of reach,
+// many in whole chunks.
+template <int W, class Near, class Pair>
+inline void for_row_chunks_near(int b, int e, int n, Near&& near, Pair&& pair) {
+  int jb = b;
+  for (; jb < e && jb + W <= n; jb += W) {
+    int any = 0;  // near() must run for every lane (it fills the lane's data): no short circuit
+#pragma omp simd reduction(| : any)
+    for (int l = 0; l < W; ++l) any |= int(near(l, jb + l)) & int(jb + l < e);
+    if (!any) continue;
+#pragma omp simd
+    for (int l = 0; l < W; ++l) pair(l, jb + l, jb + l < e);
+  }
+  for (int j = jb; j < e; ++j)
+    if (near(j - jb, j)) pair(j - jb, j, true);  // e - jb < W here
+}
+
 template <int W, class Real>
 inline Real lane_sum(const Real (&v)[W]) {
   Real s = v[0];
