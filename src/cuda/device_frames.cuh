@@ -133,6 +133,7 @@ class CudaFrameSource final : public DeviceFrameSource {
     if (capacity_bytes < max_particles() * kVertexFloats * sizeof(float))
       throw std::invalid_argument("device frames: the vertex buffer is too small for the particles");
     link_.attach(gl_buffer);  // throws where interop is not available
+    attached_ = true;         // from here on detach() undoes what was done, should the rest throw
     GRIDSPH_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
     // The window's own buffers: the order of a frame, the range's inputs, CUB's temporary.
     const size_t n = std::max<size_t>({cap_, size_t(boundary_.n), 1});
@@ -161,7 +162,6 @@ class CudaFrameSource final : public DeviceFrameSource {
       sort_by_id(m, border_);
     }
     GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream_));
-    attached_ = true;
   }
 
   void stage(const LiveStats& st) override {

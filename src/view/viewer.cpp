@@ -153,7 +153,12 @@ VertexValue vertex_value(ColorField f) {
 void Viewer::attach_device(DeviceFrameSource* src) {
   if (!has_frame_) throw std::logic_error("view: device frames before the first frame fixed the view");
   const size_t n = src->max_particles();
-  src->attach(renderer_->reserve(n), n * kFloatsPerVertex * sizeof(float));
+  try {
+    src->attach(renderer_->reserve(n), n * kFloatsPerVertex * sizeof(float));
+  } catch (...) {
+    src->detach();  // whatever part of the attachment was made
+    throw;
+  }
   device_ = src;
 }
 
