@@ -60,6 +60,22 @@ cudaError_t check_resource(const char* op, cudaGraphicsResource* r) {
   return cudaSuccess;
 }
 
+// What map and unmap share: the checks of the call, then fn(op, i, resource) for each resource
+// under the device's lock, stopping at the first error.
+template <class Fn>
+cudaError_t for_each_resource(const char* op, int count, cudaGraphicsResource_t* resources, cudaStream_t stream,
+                              Fn&& fn) {
+  refuse_in_kernel(op);
+  if (count < 0 || (count > 0 && resources == nullptr)) return fail(cudaErrorInvalidValue, op, "no resources given");
+  std::lock_guard lock(device().mutex);
+  if (const cudaError_t e = check_stream(op, stream); e != cudaSuccess) return e;
+  for (int i = 0; i < count; ++i) {
+    if (const cudaError_t e = check_resource(op, resources[i]); e != cudaSuccess) return e;
+    if (const cudaError_t e = fn(op, i, *resources[i]); e != cudaSuccess) return e;
+  }
+  return cudaSuccess;
+}
+
 }  // namespace
 
 cudaError_t cudaGraphicsGLRegisterBuffer(cudaGraphicsResource** resource, unsigned int buffer, unsigned int flags) {
@@ -90,43 +106,30 @@ cudaError_t cudaGraphicsUnregisterResource(cudaGraphicsResource_t resource) {
 }
 
 cudaError_t cudaGraphicsMapResources(int count, cudaGraphicsResource_t* resources, cudaStream_t stream) {
-  const char* op = "cudaGraphicsMapResources";
-  refuse_in_kernel(op);
-  if (count < 0 || (count > 0 && resources == nullptr)) return fail(cudaErrorInvalidValue, op, "no resources given");
-  std::lock_guard lock(device().mutex);
-  if (const cudaError_t e = check_stream(op, stream); e != cudaSuccess) return e;
-  for (int i = 0; i < count; ++i) {
-    cudaGraphicsResource* r = resources[i];
-    if (const cudaError_t e = check_resource(op, r); e != cudaSuccess) return e;
-    if (r->shadow) return fail(cudaErrorAlreadyMapped, op, "resource %d is mapped already", i);
+  return for_each_resource("cudaGraphicsMapResources", count, resources, stream,
+                           [](const char* op, int i, cudaGraphicsResource& r) {
+    if (r.shadow) return fail(cudaErrorAlreadyMapped, op, "resource %d is mapped already", i);
     // Registration holds the buffer's storage: glBufferData after it replaced that storage.
-    if (const GLint64 now = buffer_bytes(r->buffer); now != GLint64(r->bytes))
+    if (const GLint64 now = buffer_bytes(r.buffer); now != GLint64(r.bytes))
       return fail(cudaErrorMapBufferObjectFailed, op,
                   "GL buffer %u holds %lld bytes where it held %zu when registered: its storage was replaced "
                   "(glBufferData) after registration",
-                  r->buffer, (long long)now, r->bytes);
-    if (const cudaError_t e = allocate(op, &r->shadow, r->bytes, MemKind::device); e != cudaSuccess) return e;
-    if (!(r->flags & cudaGraphicsRegisterFlagsWriteDiscard)) transfer(*r, false);
-  }
-  return cudaSuccess;
+                  r.buffer, (long long)now, r.bytes);
+    if (const cudaError_t e = allocate(op, &r.shadow, r.bytes, MemKind::device); e != cudaSuccess) return e;
+    if (!(r.flags & cudaGraphicsRegisterFlagsWriteDiscard)) transfer(r, false);
+    return cudaSuccess;
+  });
 }
 
 cudaError_t cudaGraphicsUnmapResources(int count, cudaGraphicsResource_t* resources, cudaStream_t stream) {
-  const char* op = "cudaGraphicsUnmapResources";
-  refuse_in_kernel(op);
-  if (count < 0 || (count > 0 && resources == nullptr)) return fail(cudaErrorInvalidValue, op, "no resources given");
-  std::lock_guard lock(device().mutex);
-  if (const cudaError_t e = check_stream(op, stream); e != cudaSuccess) return e;
-  for (int i = 0; i < count; ++i) {
-    cudaGraphicsResource* r = resources[i];
-    if (const cudaError_t e = check_resource(op, r); e != cudaSuccess) return e;
-    if (!r->shadow) return fail(cudaErrorNotMapped, op, "resource %d is not mapped", i);
-    if (!(r->flags & cudaGraphicsRegisterFlagsReadOnly)) transfer(*r, true);
-    const cudaError_t e = release(op, r->shadow, MemKind::device);
-    r->shadow = nullptr;
-    if (e != cudaSuccess) return e;
-  }
-  return cudaSuccess;
+  return for_each_resource("cudaGraphicsUnmapResources", count, resources, stream,
+                           [](const char* op, int i, cudaGraphicsResource& r) {
+    if (!r.shadow) return fail(cudaErrorNotMapped, op, "resource %d is not mapped", i);
+    if (!(r.flags & cudaGraphicsRegisterFlagsReadOnly)) transfer(r, true);
+    const cudaError_t e = release(op, r.shadow, MemKind::device);
+    r.shadow = nullptr;
+    return e;
+  });
 }
 
 cudaError_t cudaGraphicsResourceGetMappedPointer(void** devPtr, size_t* size, cudaGraphicsResource_t resource) {

@@ -77,6 +77,22 @@ std::vector<float> read_buffer(GLuint b, size_t n) {
   return out;
 }
 
+// A new GL buffer of n floats, registered with `flags` and mapped: what most tests start from.
+struct MappedBuffer {
+  GLuint buffer = 0;
+  cudaGraphicsResource_t r = nullptr;
+  void* p = nullptr;
+  size_t bytes = 0;
+};
+MappedBuffer map_new_buffer(const std::vector<float>& init, unsigned flags) {
+  MappedBuffer m;
+  m.buffer = make_buffer(init);
+  EXPECT_EQ(cudaGraphicsGLRegisterBuffer(&m.r, m.buffer, flags), cudaSuccess);
+  EXPECT_EQ(cudaGraphicsMapResources(1, &m.r, nullptr), cudaSuccess);
+  EXPECT_EQ(cudaGraphicsResourceGetMappedPointer(&m.p, &m.bytes, m.r), cudaSuccess);
+  return m;
+}
+
 class CudaEmuGlInterop : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -93,14 +109,8 @@ TEST_F(CudaEmuGlInterop, MappedBufferIsDeviceMemoryWhoseContentsReachGl) {
   const int n = 1000;
   std::vector<float> init(n);
   for (int i = 0; i < n; ++i) init[size_t(i)] = float(i);
-  const GLuint b = make_buffer(init);
-  cudaGraphicsResource_t r = nullptr;
-  ASSERT_EQ(cudaGraphicsGLRegisterBuffer(&r, b, cudaGraphicsRegisterFlagsNone), cudaSuccess);
-  ASSERT_EQ(cudaGraphicsMapResources(1, &r, nullptr), cudaSuccess);
-  void* p = nullptr;
-  size_t bytes = 0;
-  ASSERT_EQ(cudaGraphicsResourceGetMappedPointer(&p, &bytes, r), cudaSuccess);
-  EXPECT_EQ(bytes, n * sizeof(float));
+  auto [b, r, p, bytes] = map_new_buffer(init, cudaGraphicsRegisterFlagsNone);
+  ASSERT_EQ(bytes, n * sizeof(float));
   cudaPointerAttributes attr{};
   ASSERT_EQ(cudaPointerGetAttributes(&attr, p), cudaSuccess);
   EXPECT_EQ(attr.type, cudaMemoryTypeDevice);
@@ -117,13 +127,8 @@ TEST_F(CudaEmuGlInterop, MappedBufferIsDeviceMemoryWhoseContentsReachGl) {
 
 TEST_F(CudaEmuGlInterop, WriteDiscardStartsUndefinedAndReachesGl) {
   const int n = 64;
-  const GLuint b = make_buffer(std::vector<float>(n, 7.f));
-  cudaGraphicsResource_t r = nullptr;
-  ASSERT_EQ(cudaGraphicsGLRegisterBuffer(&r, b, cudaGraphicsRegisterFlagsWriteDiscard), cudaSuccess);
-  ASSERT_EQ(cudaGraphicsMapResources(1, &r, nullptr), cudaSuccess);
-  void* p = nullptr;
-  size_t bytes = 0;
-  ASSERT_EQ(cudaGraphicsResourceGetMappedPointer(&p, &bytes, r), cudaSuccess);
+  auto [b, r, p, bytes] = map_new_buffer(std::vector<float>(n, 7.f), cudaGraphicsRegisterFlagsWriteDiscard);
+  ASSERT_EQ(bytes, n * sizeof(float));
   std::vector<float> before(n);
   ASSERT_EQ(cudaMemcpy(before.data(), p, bytes, cudaMemcpyDeviceToHost), cudaSuccess);
   for (float v : before) EXPECT_NE(v, 7.f) << "write-discard: GL's contents are not copied in";
@@ -170,26 +175,14 @@ TEST_F(CudaEmuGlInterop, ProtocolErrorsAreTheRuntimesCodes) {
 TEST_F(CudaEmuGlInterop, HostCodeOnMappedMemoryAborts) {
   EXPECT_DEATH(
       {
-        const GLuint b = make_buffer(std::vector<float>(256, 0.f));
-        cudaGraphicsResource_t r = nullptr;
-        cudaGraphicsGLRegisterBuffer(&r, b, cudaGraphicsRegisterFlagsWriteDiscard);
-        cudaGraphicsMapResources(1, &r, nullptr);
-        void* p = nullptr;
-        size_t bytes = 0;
-        cudaGraphicsResourceGetMappedPointer(&p, &bytes, r);
-        static_cast<volatile float*>(p)[3] = 1.f;  // the bug: the mapped pointer is device memory
+        const MappedBuffer m = map_new_buffer(std::vector<float>(256, 0.f), cudaGraphicsRegisterFlagsWriteDiscard);
+        static_cast<volatile float*>(m.p)[3] = 1.f;  // the bug: the mapped pointer is device memory
       },
       "host code touched device memory");
 }
 
 TEST_F(CudaEmuGlInterop, PointerKeptPastTheUnmapIsRefusedByTheLaunch) {
-  const GLuint b = make_buffer(std::vector<float>(256, 0.f));
-  cudaGraphicsResource_t r = nullptr;
-  ASSERT_EQ(cudaGraphicsGLRegisterBuffer(&r, b, cudaGraphicsRegisterFlagsWriteDiscard), cudaSuccess);
-  ASSERT_EQ(cudaGraphicsMapResources(1, &r, nullptr), cudaSuccess);
-  void* p = nullptr;
-  size_t bytes = 0;
-  ASSERT_EQ(cudaGraphicsResourceGetMappedPointer(&p, &bytes, r), cudaSuccess);
+  auto [b, r, p, bytes] = map_new_buffer(std::vector<float>(256, 0.f), cudaGraphicsRegisterFlagsWriteDiscard);
   ASSERT_EQ(cudaGraphicsUnmapResources(1, &r, nullptr), cudaSuccess);
   // the bug: the mapping's address kept past the unmap (a freed device allocation now)
   EXPECT_THROW(launch("set", set_kernel, 1, 256, nullptr, static_cast<float*>(p), 256, 0.f), std::runtime_error);
