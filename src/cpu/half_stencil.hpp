@@ -192,24 +192,21 @@ inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
   const Real far = Real(4) * k.kernel.support2;
   Real mine[D][W] = {};
   Real mine_mu[W] = {};
-  // per lane: the pair vector of its candidate and r^2 (for_row_chunks_near's first pass)
-  Real lane_r[D][W], lane_r2[W];
-  const Real wall_reach2 = gmax(k.kernel.support2, k.wall.r0sq);
-  auto near = [&](const auto& x, const auto& cell, int l, int j, Real reach2) {
+  // for_row_chunks_near's first pass: whether a candidate is within reach (the pair loop then
+  // computes its pair vector again: keeping it per lane left one instance unvectorised)
+  const Real fluid_reach2 = k.kernel.support2, wall_reach2 = gmax(k.kernel.support2, k.wall.r0sq);
+  auto near = [&](const auto& x, const auto& cell, int j, Real reach2) {
     const auto rij = P::pair_vector(me.pos, P::template load<D>(x, cell, j), g);
-    for (int d = 0; d < D; ++d) lane_r[d][l] = rij[d];
-    lane_r2[l] = dot(rij, rij);
-    return lane_r2[l] < reach2;
+    return dot(rij, rij) < reach2;
   };
   auto fluid = [&](int jb, int je, bool next_layer) {
     Real* out[D];
     for (int d = 0; d < D; ++d) out[d] = acc[d].target(next_layer);
     Real* const out_mu = mu.target(next_layer);
-    for_row_chunks_near<W>(jb, je, f.n, [&](int l, int j) { return near(f.x, f.cell, l, j, k.kernel.support2); },
+    for_row_chunks_near<W>(jb, je, f.n, [&](int, int j) { return near(f.x, f.cell, j, fluid_reach2); },
                            [&](int l, int j, bool valid) {
-      Vec<D, Real> rij;
-      for (int d = 0; d < D; ++d) rij[d] = lane_r[d][l];
-      const Real r2 = valid ? lane_r2[l] : far;
+      const auto rij = P::pair_vector(me.pos, P::template load<D>(f.x, f.cell, j), g);
+      const Real r2 = valid ? dot(rij, rij) : far;
       Real vr = Real(0);
       for (int d = 0; d < D; ++d) vr += Real(me.v[d] - f.v[d][j]) * rij[d];
       Real s, amu;
@@ -227,11 +224,10 @@ inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
     fluid(rows.rest.begin[r], rows.rest.end[r], rows.rest.next_layer[r]);
   for (int r = 0; r < rows.wall.count; ++r)
     for_row_chunks_near<W>(rows.wall.begin[r], rows.wall.end[r], b.n,
-                           [&](int l, int j) { return near(b.x, b.cell, l, j, wall_reach2); },
-                           [&](int l, int, bool valid) {
-      Vec<D, Real> rij;
-      for (int d = 0; d < D; ++d) rij[d] = lane_r[d][l];
-      const Real r2 = valid ? lane_r2[l] : far;
+                           [&](int, int j) { return near(b.x, b.cell, j, wall_reach2); },
+                           [&](int l, int j, bool valid) {
+      const auto rij = P::pair_vector(me.pos, P::template load<D>(b.x, b.cell, j), g);
+      const Real r2 = valid ? dot(rij, rij) : far;
       Real vr = Real(0);
       for (int d = 0; d < D; ++d) vr += Real(me.v[d]) * rij[d];
       Real s, amu;
