@@ -25,26 +25,16 @@
 
 namespace gridsph::cpu {
 
-// Calls pair(lane, j, valid) for j in [b, e) in chunks of W lanes; `valid` is false for the
-// padding lanes of the last chunk. n is the length of the arrays behind j.
-template <int W, class Pair>
-inline void for_row_chunks(int b, int e, int n, Pair&& pair) {
-  int jb = b;
-  for (; jb < e && jb + W <= n; jb += W) {
-#pragma omp simd
-    for (int l = 0; l < W; ++l) pair(l, jb + l, jb + l < e);
-  }
-  for (int j = jb; j < e; ++j) pair(j - jb, j, true);  // e - jb < W here
-}
-
-// The same, skipping the chunks where no valid lane is within reach. near(l, j) computes what
-// lane l needs of candidate j (the pair vector; the caller keeps it per lane) and says whether j
-// is within reach (r < 2h, or the wall force's r0). pair(l, j, valid) then runs only for the
-// chunks with a lane within reach; in the tail, only for the candidates within reach.
+// Calls pair(lane, j, valid) for j in [b, e) in chunks of W lanes, skipping the chunks where no
+// valid lane is within reach; `valid` is false for the padding lanes of the last chunk, and n is
+// the length of the arrays behind j. near(l, j) computes what lane l needs of candidate j (the
+// caller may keep it per lane) and says whether j is within reach (r < 2h, or the wall force's
+// r0). pair(l, j, valid) then runs for every lane of the chunks with a lane within reach; in the
+// tail, only for the candidates within reach.
 //
-// Results are those of for_row_chunks bit for bit: a candidate out of reach adds exact zeros
-// (W, grad W, the wall force and |mu| are 0 there), and every accumulator starts at +0 and is
-// never -0 (+0 + -0 = +0, and x + -x = +0 in round-to-nearest), so x + 0 = x and x - 0 = x for
+// Results are those of running every chunk, bit for bit: a candidate out of reach adds exact
+// zeros (W, grad W, the wall force and |mu| are 0 there), and every accumulator starts at +0 and
+// is never -0 (+0 + -0 = +0, and x + -x = +0 in round-to-nearest), so x + 0 = x and x - 0 = x for
 // all of them. (A non-finite neighbour out of reach no longer turns the sum into NaN; the GPU's
 // loop skips those candidates too.) About half the candidates of a half stencil are out of reach,
 // many in whole chunks.

@@ -144,9 +144,6 @@ class RunOutputs {
   double seconds_ = 0;
 };
 
-// The time loop of Fig. 1 from the state `ls` until t_end, an interruption or a failure. Every
-// process of a decomposed run runs it in step: the time step is reduced over them, and each
-// decision to stop is taken together.
 // The solver's device frames (model/device_frames.hpp), offered to the observer for as long as
 // the loop runs: withdrawn on every way out, before the solver is destroyed.
 class DeviceFramesOffer {
@@ -164,6 +161,9 @@ class DeviceFramesOffer {
   RunObserver* o_;
 };
 
+// The time loop of Fig. 1 from the state `ls` until t_end, an interruption or a failure. Every
+// process of a decomposed run runs it in step: the time step is reduced over them, and each
+// decision to stop is taken together.
 class TimeLoop {
  public:
   TimeLoop(const CaseConfig& cfg, const RunOptions& opt, Solver& solver, RunOutputs& out, LoopState& ls,

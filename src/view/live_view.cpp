@@ -93,8 +93,8 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
 
   auto front = std::make_unique<Frame>();
   bool have = false;
-  // Device frames: the window's side (model/device_frames.hpp). shown_st: the stats of the frame
-  // on show when it came from the device (front->st otherwise).
+  // Device frames: the window's side (model/device_frames.hpp). shown_st: what the loop said of
+  // the frame on show, whichever path it took.
   bool on_device = false, interop_failed = false;
   LiveStats shown_st;
   auto let_go = [&] {  // unregister the buffer; the loop's withdrawal waits for this
@@ -165,11 +165,10 @@ void LiveView::window_main(int dim, const double* lo_in, const double* hi_in, st
     OverlayInfo info;
     info.title = title;
     if (have) {
-      const LiveStats& st = shown_st;
-      info.t = st.t;
-      info.step = st.step;
-      info.steps_per_s = st.steps_per_s;
-      info.lost = st.particles_lost;
+      info.t = shown_st.t;
+      info.step = shown_st.step;
+      info.steps_per_s = shown_st.steps_per_s;
+      info.lost = shown_st.particles_lost;
     }
     const double open_s = secs(Clock::now() - t_open);
     info.fps = open_s > 0 ? double(drawn) / open_s : 0;
