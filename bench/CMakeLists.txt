@@ -6,3 +6,6 @@ if(benchmark_FOUND)
     target_link_libraries(gridsph_microbench PRIVATE gridsph_lib ${GRIDSPH_CUDA_BACKEND} benchmark::benchmark_main)
   endif()
 endif()
+# The cluster-pair comparison calls the CPU solver's row loops: the same code generation as
+# src/cpu/cpu_solver.cpp (no FMA contraction), so that it times what the solver runs.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cluster_pair_bench.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
