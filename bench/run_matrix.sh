@@ -15,6 +15,8 @@
 # 1-thread runs at once against one THREADS-thread run, and the per-core ratios against
 # DualSPHysics), with the runtime's own OpenMP wait policy unless OMP_WAIT_POLICY was set by the
 # caller. SCALING=0: not.
+# OTHER_2D / OTHER_3D: then also bench/side_by_side.sh, gridsph beside the other code those
+# commands run (see that script), at 1 and THREADS threads in the same rounds.
 # Steps per size (timed / warm-up): 2e4 100/20, 2e5 20/5, 1e6 5/2 (3D 1e6: 3/1), references
 # 100/20 (2D) and 10/3 (3D). Each call is bounded by `timeout $LIMIT`; a call that fails or
 # times out is logged and skipped.
@@ -139,4 +141,9 @@ if [ "$SCALING" = 1 ]; then
   [ "$MODES" = all ] && SCALING_MODES="double single grid gridf" || SCALING_MODES=${MODES//,/ }
   if [ -n "$CALLER_WAIT_POLICY" ]; then export OMP_WAIT_POLICY=$CALLER_WAIT_POLICY; else unset OMP_WAIT_POLICY; fi
   BIN="$BIN" THREADS="$THREADS" MODES="$SCALING_MODES" bash "$ROOT/bench/thread_scaling.sh" "$OUTDIR"
+fi
+if [ -n "${OTHER_2D:-}${OTHER_3D:-}" ]; then
+  echo "# side by side with the other code of OTHER_2D / OTHER_3D (bench/side_by_side.sh)"
+  [ "$MODES" = all ] && SBS_MODES="double single grid gridf" || SBS_MODES=${MODES//,/ }
+  BIN="$BIN" MODES="$SBS_MODES" THREADS="1 $THREADS" bash "$ROOT/bench/side_by_side.sh" "$OUTDIR"
 fi
