@@ -145,5 +145,6 @@ fi
 if [ -n "${OTHER_2D:-}${OTHER_3D:-}" ]; then
   echo "# side by side with the other code of OTHER_2D / OTHER_3D (bench/side_by_side.sh)"
   [ "$MODES" = all ] && SBS_MODES="double single grid gridf" || SBS_MODES=${MODES//,/ }
-  BIN="$BIN" MODES="$SBS_MODES" THREADS="1 $THREADS" bash "$ROOT/bench/side_by_side.sh" "$OUTDIR"
+  [ "$THREADS" = 1 ] && SBS_THREADS=1 || SBS_THREADS="1 $THREADS"
+  BIN="$BIN" MODES="$SBS_MODES" THREADS="$SBS_THREADS" bash "$ROOT/bench/side_by_side.sh" "$OUTDIR"
 fi
