@@ -185,11 +185,15 @@ class TimeLoop {
     const DeviceFramesOffer offer(opt_.observer, solver_);  // withdrawn before the solver goes
     try {
       for (;;) {
-        // Periodic checkpoint, taken where an interrupt's would be (before begin_step).
-        if (ci > 0 && ls_.t >= next_checkpoint) {
-          checkpoint();
-          next_checkpoint = (std::floor(ls_.t / ci) + 1) * ci;
-        }
+        // Periodic checkpoint, taken where an interrupt's would be (before begin_step). The step
+        // of the last output takes one too: a completed run's checkpoint is then, like every
+        // other, the state before begin_step, and a run killed after writing it resumes, redoes
+        // the last output and ends exactly as it would have. (Taken after that begin_step, as it
+        // was, it held the half kick of the density pass, which a resume applied a second time.)
+        const bool last_output = ls_.next_out + 1 == sched_.count() && ls_.t == sched_.time(ls_.next_out);
+        const bool periodic = ci > 0 && ls_.t >= next_checkpoint;
+        if (periodic || last_output) checkpoint();
+        if (periodic) next_checkpoint = (std::floor(ls_.t / ci) + 1) * ci;
         if (opt_.observer) opt_.observer->wait_while_paused();
         if (stop_requested(step0)) {
           interrupt(res, step0, t_loop);
@@ -229,7 +233,6 @@ class TimeLoop {
         particle_steps += n_now;
         progress.update(ls_.t, ls_.step - step0, n_now * group_.size(), ls_.lost);
       }
-      if (res.status == "completed") checkpoint();
     } catch (const SolverError& e) {
       fail(res, e.what());
     } catch (const std::exception& e) {

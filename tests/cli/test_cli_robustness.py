@@ -158,6 +158,21 @@ def test_resume_with_particles_lost_is_bit_identical():
     same_files(ref, part, ["gauges.csv", "lost_particles.csv", "checkpoint.bin"])
 
 
+def test_resuming_a_completed_run_changes_nothing():
+    """A run killed after its last checkpoint, before it exits, is resumed from the checkpoint of
+    a completed run: that must end exactly as the run did (the checkpoint was once taken after
+    the last density pass, whose half kick a resume then applied again)."""
+    sets = ["--precision", "grid", "--set", "time.t_end=0.03", "--set", "time.output_interval=0.005",
+            "--set", "time.frame_every=2", "--set", "time.checkpoint_interval=0.004", "--threads", "1", "--quiet"]
+    ref = os.path.join(TMP, "done_ref")
+    assert run(["run", "--out", ref] + sets).returncode == 0
+    again = os.path.join(TMP, "done_again")
+    shutil.copytree(ref, again)
+    assert run(["run", "--resume", again, "--quiet"]).returncode == 0
+    same_files(ref, again, ["checkpoint.bin", "gauges.csv", "lost_particles.csv"])
+    assert kill_resume.differing_files(ref, again) == []
+
+
 def test_damaged_checkpoints_exit_2_naming_the_file():
     base = os.path.join(TMP, "ckpt")
     r = run(["run", "--out", base, "--max-steps", "50"] + SHORT)
