@@ -23,8 +23,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <numeric>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -32,6 +30,7 @@
 #include "core/constants.hpp"
 #include "core/grid_frame.hpp"
 #include "core/precision.hpp"
+#include "cpu/cell_sort.hpp"
 #include "cpu/half_stencil.hpp"
 
 namespace gridsph {
@@ -71,14 +70,14 @@ Block make_block() {
     const auto c = P::cell_of<D>(P::from_double<D>(pos[i], b.g), b.g);
     key[i] = b.g.linear(c);
   }
-  std::vector<int32_t> order(pos.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int c) { return key[size_t(a)] < key[size_t(c)]; });
+  // The solver's own stable counting sort by cell; ids are the generation order, so a stable
+  // sort is already the (cell, id) order. It also gives the cell table.
+  std::vector<int32_t> order;
+  CellSorter().sort(key.data(), b.n, int(b.g.cell_count()), 1, b.start, order);
   for (int d = 0; d < D; ++d) {
     b.x[d].resize(pos.size());
     b.cell[d].resize(pos.size());
   }
-  b.start.assign(size_t(b.g.cell_count()) + 1, 0);
   for (size_t k = 0; k < order.size(); ++k) {
     const auto p = P::from_double<D>(pos[size_t(order[k])], b.g);
     const auto c = P::cell_of<D>(p, b.g);
@@ -86,9 +85,7 @@ Block make_block() {
       b.x[d][k] = p.x[d];
       b.cell[d][k] = c[d];
     }
-    ++b.start[size_t(key[size_t(order[k])]) + 1];
   }
-  std::partial_sum(b.start.begin(), b.start.end(), b.start.begin());
   return b;
 }
 
