@@ -1,6 +1,6 @@
 # The live view: window, renderer, overlay and replay (issue 15). Depends on gridsph_lib (the
 # Snapshot, the case reader, the .pvd reader), never the other way round: the run loop sees the
-# view only through sim/run_observer.hpp.
+# view only through model/run_observer.hpp.
 foreach(_dep GLFW3 EPOXY IMGUI STB)
   if(NOT ${_dep}_FOUND)
     message(FATAL_ERROR "GRIDSPH_VIEW=ON but pkg-config found no ${_dep}: run scripts/install_deps.sh "
