@@ -190,7 +190,9 @@ class TimeLoop {
         // other, the state before begin_step, and a run killed after writing it resumes, redoes
         // the last output and ends exactly as it would have. (Taken after that begin_step, as it
         // was, it held the half kick of the density pass, which a resume applied a second time.)
-        const bool last_output = ls_.next_out + 1 == sched_.count() && ls_.t == sched_.time(ls_.next_out);
+        // Nothing below changes t or next_out before the output, so "due" holds for both uses.
+        const bool output_due = ls_.next_out < sched_.count() && ls_.t == sched_.time(ls_.next_out);
+        const bool last_output = output_due && ls_.next_out + 1 == sched_.count();
         const bool periodic = ci > 0 && ls_.t >= next_checkpoint;
         if (periodic || last_output) checkpoint();
         if (periodic) next_checkpoint = (std::floor(ls_.t / ci) + 1) * ci;
@@ -205,7 +207,7 @@ class TimeLoop {
         account_lost();
         if (dt_first == 0) dt_first = dt_stable;
         bool output_now = false;
-        if (ls_.next_out < sched_.count() && ls_.t == sched_.time(ls_.next_out)) {
+        if (output_due) {
           output(sched_.is_frame(ls_.next_out), fmt::format("frame_{:06d}", ls_.next_out), true);
           ++ls_.next_out;
           output_now = true;
