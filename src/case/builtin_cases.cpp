@@ -18,9 +18,10 @@ dimension = 2          # 1, 2 or 3
 origin = [0.0, 0.0]    # translation of the whole case; positions below are relative to it
 
 [domain]
-# Particles leaving this box stop the run. The tank's outer wall lies at x = -3dx .. 4a + 3dx and
-# y >= -3dx; the box adds a few dx around it and reaches up to 10a (5a above the open top) so that
-# the splash off the far wall stays inside.
+# A fluid particle leaving this box is removed and recorded in lost_particles.csv; the run stops
+# only when more than run.max_lost_fraction of the fluid is lost. The tank's outer wall lies at
+# x = -3dx .. 4a + 3dx and y >= -3dx; the box adds a few dx around it and reaches up to 10a (5a
+# above the open top) so that the splash off the far wall stays inside.
 min = [-0.012, -0.012]
 max = [0.241, 0.5715]  # x: 4a + 12.4 mm, y: 10a (the jet up the far wall reaches 4a)
 

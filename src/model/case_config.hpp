@@ -76,7 +76,7 @@ struct CaseConfig {
   std::string name = "case";
   int dim = 2;
   Vec3d origin{0, 0, 0};       // translation of the whole case [m]
-  Box domain;                  // particles leaving it stop the run
+  Box domain;                  // a fluid particle leaving it is removed (the run stops past max_lost_fraction)
   double dx = 0;
   double h_factor = 1.3;       // h = h_factor * dx
   std::vector<Box> fluid;
