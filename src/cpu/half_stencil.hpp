@@ -99,6 +99,7 @@ inline void for_share_layers(const GridFrame<D>& g, const int32_t* start, const 
   const double t0 = omp_get_wtime();
   for (int layer = part.layer_begin(t); layer < part.layer_begin(t + 1); ++layer) {
     const int64_t c_end = (layer + 1) * per_layer;
+    if (start[layer * per_layer] == start[c_end]) continue;  // an empty layer (the air above the water)
     for (int64_t cell = layer * per_layer; cell < c_end; ++cell) {
       const int b = start[cell], e = start[cell + 1];
       if (b == e) continue;

@@ -125,3 +125,60 @@ TEST(NeighbourSearch, SortIsIndependentOfThreadCount) {
     }
   }
 }
+
+// One sorter reused as a run reuses it: tables of different sizes, keys in a narrow band of them
+// (water at the bottom of a tall tank), no particles, one key, a call that fails on an
+// out-of-range key. The sorter keeps its histograms zero between calls and visits only the keys
+// in use, so a histogram left dirty by an earlier call, or a cell outside the band left
+// unwritten in start, would show here. Checked against std::stable_sort.
+TEST(NeighbourSearch, ReusedSorterMatchesStableSortOnNarrowKeyBands) {
+  std::mt19937 rng(11);
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  CellSorter s;
+  std::vector<int32_t> st, p;  // reused, as the solver reuses its tables
+  const int sizes[] = {1, 37, 4000};
+  for (int round = 0; round < 90; ++round) {
+    const int ncells = sizes[pick(0, 2)];  // repeats: the histograms are then kept, not reallocated
+    const int n = round % 10 == 0 ? 0 : pick(1, 20000);
+    const int band_lo = pick(0, ncells - 1), band_hi = round % 10 == 1 ? band_lo : pick(band_lo, ncells - 1);
+    std::vector<int32_t> keys(static_cast<size_t>(n));
+    for (auto& k : keys) k = pick(band_lo, band_hi);
+    const int threads = pick(1, 2);
+    std::fill(st.begin(), st.end(), -7);  // stale entries must all be overwritten
+    if (round % 7 == 3 && n > 0) {  // a key out of range: reported, and the next round is clean
+      const int at = pick(0, n - 1);
+      keys[size_t(at)] = ncells;
+      EXPECT_EQ(s.sort_keyed([&](int i) { return keys[size_t(i)]; }, nullptr, n, ncells, threads, st, p), at);
+      continue;
+    }
+    EXPECT_EQ(s.sort_keyed([&](int i) { return keys[size_t(i)]; }, nullptr, n, ncells, threads, st, p), -1);
+    std::vector<int32_t> ref(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) ref[size_t(i)] = i;
+    std::stable_sort(ref.begin(), ref.end(), [&](int32_t a, int32_t b) { return keys[size_t(a)] < keys[size_t(b)]; });
+    std::vector<int32_t> ref_start(size_t(ncells) + 1, 0);
+    for (int32_t k : keys) ++ref_start[size_t(k) + 1];
+    for (int c = 0; c < ncells; ++c) ref_start[size_t(c) + 1] += ref_start[size_t(c)];
+    ASSERT_EQ(p, ref) << "round " << round << ": " << n << " keys in [" << band_lo << ", " << band_hi << "] of "
+                      << ncells << " cells, " << threads << " threads";
+    ASSERT_EQ(st, ref_start) << "round " << round;
+  }
+}
+
+// order_bins_by over a range of bins whose ends are empty (it skips them) orders every bin by key.
+TEST(NeighbourSearch, OrderBinsByOrdersEveryBinOfARangeWithEmptyEnds) {
+  std::mt19937 rng(12);
+  const int ncells = 300, n = 2000;
+  std::vector<int32_t> keys(n);
+  for (auto& k : keys) k = std::uniform_int_distribution<int>(100, 180)(rng);  // bins 0-99, 181-299 empty
+  std::vector<uint32_t> id(n);
+  for (int i = 0; i < n; ++i) id[size_t(i)] = uint32_t((i * 7919) % n);  // distinct, not in index order
+  CellSorter s;
+  std::vector<int32_t> st, p;
+  s.sort(keys.data(), n, ncells, 2, st, p);
+  for (auto [b, e] : std::vector<std::pair<int, int>>{{0, 150}, {150, 300}, {0, 50}, {250, 300}, {120, 120}})
+    CellSorter::order_bins_by(id.data(), st, p, b, e);
+  for (int c = 0; c < ncells; ++c)
+    for (int32_t k = st[size_t(c)] + 1; k < st[size_t(c) + 1]; ++k)
+      ASSERT_LT(id[size_t(p[size_t(k - 1)])], id[size_t(p[size_t(k)])]) << "bin " << c;
+  for (int32_t k = 0; k < n; ++k) ASSERT_EQ(keys[size_t(p[size_t(k)])], std::upper_bound(st.begin(), st.end(), k) - st.begin() - 1);
+}
