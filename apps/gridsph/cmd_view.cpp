@@ -29,7 +29,8 @@ void add_view_command(CLI::App& app) {
   cmd->add_option("run_dir", args->dir, "A run folder (frames.pvd; a run still going shows what is there) or a compare folder")
       ->required();
   cmd->add_option("--screenshot", args->screenshot,
-                  "Render without showing a window (needs a display, e.g. Xvfb) into this PNG and exit");
+                  "Render into this PNG and exit, with no window: through EGL when there is no display "
+                  "(DISPLAY and WAYLAND_DISPLAY unset, or GRIDSPH_VIEW_HEADLESS=1)");
   cmd->add_option("--time,-t", args->time, "Show the frame nearest this simulated time [s] (default: the first; "
                                            "with --screenshot: the last)");
   cmd->add_option("--color,-c", args->color, "speed | pressure | density | distance (compare folders: to double)");
@@ -56,7 +57,7 @@ void add_view_command(CLI::App& app) {
     try {
       g_exit_code = view::run_replay(o);
     } catch (const view::ViewUnavailable& e) {
-      throw InputError("gridsph view", 0, "", "", std::string("cannot open a window: ") + e.what());
+      throw InputError("gridsph view", 0, "", "", std::string(args->screenshot.empty() ? "cannot open a window: " : "cannot draw the picture: ") + e.what());
     }
 #else
     throw InputError("gridsph view", 0, "", "", kNoViewMessage);

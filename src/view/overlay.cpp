@@ -25,13 +25,16 @@ Overlay::Overlay(GLFWwindow* win) {
   st.WindowRounding = 0;
   st.WindowBorderSize = 0;
   st.Colors[ImGuiCol_WindowBg] = ImVec4(0.08f, 0.08f, 0.09f, 1.0f);
-  ImGui_ImplGlfw_InitForOpenGL(win, false);  // window.cpp forwards the events
+  // window.cpp forwards the events. A headless picture has no window: no platform backend, and
+  // build() gives ImGui what the GLFW one would for an unfocused window (the screenshot's case).
+  glfw_ = win != nullptr;
+  if (glfw_) ImGui_ImplGlfw_InitForOpenGL(win, false);
   ImGui_ImplOpenGL3_Init("#version 330 core");
 }
 
 Overlay::~Overlay() {
   ImGui_ImplOpenGL3_Shutdown();
-  ImGui_ImplGlfw_Shutdown();
+  if (glfw_) ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
 }
 
@@ -39,8 +42,13 @@ bool Overlay::wants_mouse() const { return ImGui::GetIO().WantCaptureMouse; }
 
 void Overlay::build(const OverlayInfo& in, ReplayControls* rc, int w, int h) {
   ImGui_ImplOpenGL3_NewFrame();
-  ImGui_ImplGlfw_NewFrame();
   ImGuiIO& io = ImGui::GetIO();
+  if (glfw_) {
+    ImGui_ImplGlfw_NewFrame();
+  } else {
+    io.DisplayFramebufferScale = ImVec2(1, 1);
+    io.DeltaTime = 1.0f / 60.0f;
+  }
   // The picture is drawn into a target of w x h; with a window of another size (HiDPI), the
   // panel still covers the last kPanelWidth pixels of it.
   io.DisplaySize = ImVec2(float(w) / io.DisplayFramebufferScale.x, float(h) / io.DisplayFramebufferScale.y);

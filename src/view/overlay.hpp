@@ -37,7 +37,7 @@ struct ReplayControls {
 class Overlay {
  public:
   static constexpr int kPanelWidth = 220;
-  explicit Overlay(GLFWwindow* win);
+  explicit Overlay(GLFWwindow* win);  // nullptr: a headless picture (window.hpp)
   ~Overlay();
   Overlay(const Overlay&) = delete;
   Overlay& operator=(const Overlay&) = delete;
@@ -46,6 +46,9 @@ class Overlay {
   void build(const OverlayInfo& info, ReplayControls* replay, int w, int h);
   void render();
   bool wants_mouse() const;
+
+ private:
+  bool glfw_ = false;
 };
 
 }  // namespace gridsph::view

@@ -43,8 +43,9 @@ int screenshot(const ReplayOptions& opt, RunFolder& rf, ColorField field) {
   v.draw(info, nullptr);  // Dear ImGui lays its panel out on the first frame
   v.draw(info, nullptr);
   v.save_png(opt.screenshot);
-  fmt::print(stderr, "gridsph view: wrote {} ({}x{}, frame t = {:.9g} s, {} particles, coloured by {})\n",
-             opt.screenshot, v.width(), v.height(), rf.frames[i].time, f.snap.size(), field_name(v.field()));
+  fmt::print(stderr, "gridsph view: wrote {} ({}x{}, frame t = {:.9g} s, {} particles, coloured by {}, drawn by {} in {})\n",
+             opt.screenshot, v.width(), v.height(), rf.frames[i].time, f.snap.size(), field_name(v.field()),
+             v.renderer_name(), v.window().platform());
   if (opt.bench_frames > 0) {
     v.finish();
     auto t0 = Clock::now();

@@ -224,8 +224,10 @@ void Viewer::draw(OverlayInfo info, ReplayControls* replay) {
   target_->bind();
   glViewport(0, 0, w, h);
   overlay_->render();
-  target_->blit_to_window();
-  win_->swap();
+  if (!win_->headless()) {  // a headless context has no window to show it in
+    target_->blit_to_window();
+    win_->swap();
+  }
   dirty_ = false;
 }
 

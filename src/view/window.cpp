@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <mutex>
 
+#include "view/offscreen_context.hpp"
 #include "view/view_error.hpp"
 
 namespace gridsph::view {
@@ -50,13 +51,22 @@ void scroll_cb(GLFWwindow* w, double dx, double dy) {
 void enter_cb(GLFWwindow* w, int entered) { ImGui_ImplGlfw_CursorEnterCallback(w, entered); }
 void focus_cb(GLFWwindow* w, int focused) { ImGui_ImplGlfw_WindowFocusCallback(w, focused); }
 
+bool set(const char* v) { return v && *v; }
+
 }  // namespace
 
 Window::Window(int width, int height, const std::string& title, bool visible) {
-  glfwSetErrorCallback(on_glfw_error);
   const char* display = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
-  if ((!display || !*display) && (!wayland || !*wayland))
+  const char* force = std::getenv("GRIDSPH_VIEW_HEADLESS");
+  if (!visible && ((!set(display) && !set(wayland)) || (force && std::string(force) == "1"))) {
+    offscreen_ = std::make_unique<OffscreenContext>();
+    width_ = width;
+    height_ = height;
+    return;
+  }
+  glfwSetErrorCallback(on_glfw_error);
+  if (!set(display) && !set(wayland))
     throw ViewUnavailable("no display: DISPLAY is not set (run under an X server, e.g. Xvfb :99 & DISPLAY=:99)");
   if (!glfwInit())
     throw ViewUnavailable(fmt::format("cannot open the display '{}': {}", display ? display : "", last_error()));
@@ -91,21 +101,43 @@ Window::Window(int width, int height, const std::string& title, bool visible) {
 }
 
 Window::~Window() {
+  if (offscreen_) {
+    offscreen_.reset();
+    return;
+  }
   if (win_) glfwDestroyWindow(win_);
   glfwTerminate();
 }
 
-void Window::framebuffer_size(int& w, int& h) const { glfwGetFramebufferSize(win_, &w, &h); }
-void Window::window_size(int& w, int& h) const { glfwGetWindowSize(win_, &w, &h); }
-bool Window::close_requested() const { return glfwWindowShouldClose(win_); }
-void Window::swap() { glfwSwapBuffers(win_); }
+void Window::framebuffer_size(int& w, int& h) const {
+  if (!win_) {
+    w = width_;
+    h = height_;
+    return;
+  }
+  glfwGetFramebufferSize(win_, &w, &h);
+}
+void Window::window_size(int& w, int& h) const {
+  if (!win_) {
+    w = width_;
+    h = height_;
+    return;
+  }
+  glfwGetWindowSize(win_, &w, &h);
+}
+bool Window::close_requested() const { return win_ && glfwWindowShouldClose(win_); }
+void Window::swap() {
+  if (win_) glfwSwapBuffers(win_);
+}
 void Window::wait_events(double timeout) {
+  if (!win_) return;  // headless: no input ever comes
   if (timeout > 0)
     glfwWaitEventsTimeout(timeout);
   else
     glfwPollEvents();
 }
 void Window::wake() { glfwPostEmptyEvent(); }
+std::string Window::platform() const { return offscreen_ ? offscreen_->platform() : std::string("GLFW window"); }
 std::string Window::renderer() const {
   const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   return r ? r : "?";

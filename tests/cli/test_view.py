@@ -11,6 +11,8 @@ Mesa's software renderer (LIBGL_ALWAYS_SOFTWARE=1) and stops it at the end. Chec
   the same frame (read with python3-vtk9, drawn with numpy by the rules of colormap.hpp and
   renderer.hpp) within a small tolerance, and two renderings are identical;
 - `--view` without a display stops with exit 2 and a message before anything is written;
+- `view --screenshot` with neither DISPLAY nor WAYLAND_DISPLAY set draws through EGL with no
+  window, and gives the same pixels as the invisible window under Xvfb;
 - gauges.csv and the frames of runs with and without --view are byte-identical;
 - a compare folder can be coloured by the distance to double;
 - the keys, sent with xdotool: space pauses (two screenshots with 'p' show the same step), 's'
@@ -153,8 +155,50 @@ def test_no_display_exit_2_before_anything_runs():
     fail_if_no_view()
     ref = os.path.join(TMP, "nodisplay_ref")
     assert run(["run", "--out", ref, "--max-steps", "5"] + SHORT).returncode == 130
-    r = run(["view", ref, "--screenshot", os.path.join(TMP, "x.png")], env=env)
+    r = run(["view", ref], env=env)  # the replay's window (a screenshot needs none: below)
     assert r.returncode == 2 and "DISPLAY" in r.stderr, (r.returncode, r.stderr)
+
+
+def no_display_env():
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "GRIDSPH_VIEW_HEADLESS")}
+    return env
+
+
+def test_headless_screenshot_shows_particles_and_matches_the_window():
+    """--screenshot with neither DISPLAY nor WAYLAND_DISPLAY: drawn through EGL with no window,
+    the water column in the colour map, and the very pixels the invisible window under Xvfb gives."""
+    fail_if_no_view()
+    out = os.path.join(TMP, "headless")
+    assert run(["run", "--out", out] + SHORT).returncode == 0
+    shot = os.path.join(TMP, "headless.png")
+    r = run(["view", out, "--screenshot", shot, "--time", "0"], env=no_display_env())
+    assert r.returncode == 0, (r.returncode, r.stderr)
+    assert "EGL" in r.stderr, r.stderr  # the platform it was drawn in
+    img = read_png(shot)
+    h, w, _ = img.shape
+    assert (w, h) == (1024, 768), (w, h)
+    first = read_frame(os.path.join(out, "frames", "frame_000000.vtp"))
+    col, row, s, wp = framing(first["pos"], w, h)
+    c0, c1 = int(math.ceil(col(DX))), int(col(A - DX))
+    r0, r1 = int(math.ceil(row(2 * A - DX))), int(row(DX))
+    water = img[r0:r1, c0:c1]
+    assert water.size > 1000 * 3 and coloured(water).mean() > 0.99, "the water column is not drawn"
+    assert in_viridis(water).mean() > 0.99, "the water is not drawn in the colour map"
+    r2, r3 = int(math.ceil(row(4.5 * A))), int(row(2.3 * A))
+    assert not coloured(img[r2:r3, c0:c1]).any(), "pixels above the column are not background"
+    assert coloured(img[:, wp:]).any(), "no overlay panel"
+    # a later frame in another colouring, headless and in the window: the same picture
+    shots = {k: os.path.join(TMP, f"headless_{k}.png") for k in ("egl", "window")}
+    r = run(["view", out, "--screenshot", shots["egl"], "--time", "0.03", "--color", "pressure"],
+            env=dict(no_display_env(), LIBGL_ALWAYS_SOFTWARE="1"))  # the renderer xvfb() uses
+    assert r.returncode == 0, (r.returncode, r.stderr)
+    with xvfb() as env:
+        r = run(["view", out, "--screenshot", shots["window"], "--time", "0.03", "--color", "pressure"], env=env)
+    assert r.returncode == 0 and "GLFW window" in r.stderr, (r.returncode, r.stderr)
+    a, b = read_png(shots["egl"]), read_png(shots["window"])
+    assert a.shape == b.shape, (a.shape, b.shape)
+    differ = (a != b).any(axis=-1).mean()
+    assert differ == 0, f"{differ:.5f} of the pixels differ between the headless and the windowed picture"
 
 
 def test_live_view_screenshot_shows_the_water_column():
