@@ -117,17 +117,22 @@ message(STATUS "gridsph: MPI (GRIDSPH_MPI) ${GRIDSPH_MPI}")
 message(STATUS "gridsph: live view (GRIDSPH_VIEW) ${GRIDSPH_VIEW}")
 
 # ---- program --------------------------------------------------------------------------------
+# The command line's sources are compiled once, into an object library: the gridsph program
+# links them with its CUDA backend, and the test build's gridsph_emulated (tests/CMakeLists.txt)
+# with the emulated one. They never see a backend's headers (run/make_solver.hpp is the seam).
 file(GLOB GRIDSPH_APP_SOURCES CONFIGURE_DEPENDS apps/gridsph/*.cpp)
-add_executable(gridsph ${GRIDSPH_APP_SOURCES})
-target_link_libraries(gridsph PRIVATE gridsph_lib ${GRIDSPH_CUDA_BACKEND} CLI11::CLI11)
+add_library(gridsph_app_objects OBJECT ${GRIDSPH_APP_SOURCES})
+target_link_libraries(gridsph_app_objects PUBLIC gridsph_lib CLI11::CLI11)
 if(GRIDSPH_VIEW)
-  target_link_libraries(gridsph PRIVATE gridsph_view)
-  target_compile_definitions(gridsph PRIVATE GRIDSPH_HAVE_VIEW=1)
+  target_link_libraries(gridsph_app_objects PUBLIC gridsph_view)
+  target_compile_definitions(gridsph_app_objects PUBLIC GRIDSPH_HAVE_VIEW=1)
 endif()
 if(GRIDSPH_MPI)
-  target_link_libraries(gridsph PRIVATE gridsph_mpi)
+  target_link_libraries(gridsph_app_objects PUBLIC gridsph_mpi)
 endif()
-gridsph_warnings(gridsph)
+gridsph_warnings(gridsph_app_objects)
+add_executable(gridsph)
+target_link_libraries(gridsph PRIVATE gridsph_app_objects gridsph_lib ${GRIDSPH_CUDA_BACKEND})
 
 # ---- tests and benchmarks -------------------------------------------------------------------
 if(GRIDSPH_TESTS)

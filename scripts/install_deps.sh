@@ -1,15 +1,31 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages gridsph needs to build, test and plot, and those of the live
-# view (GLFW, libepoxy, Dear ImGui, stb; Xvfb, Mesa's software renderer and xdotool for its
-# tests). Runs apt-get as root, or through sudo for a normal user. CUDA is optional: when nvcc
-# is present (it is not a Debian package here), the CUDA backend is built too.
+# Installs the Debian 12 packages gridsph needs. Two sets:
+#   bash scripts/install_deps.sh --program   what the gridsph program needs to build and run
+#                                            (the quick start): compilers, its libraries, the
+#                                            live view (GLFW, libepoxy, Dear ImGui, stb, Mesa's
+#                                            EGL and software renderer for headless screenshots),
+#                                            MPI, matplotlib for `gridsph compare`'s figures, and
+#                                            ccache (scripts/build.sh uses it for every build)
+#   bash scripts/install_deps.sh             all of the above, and what the tests and benchmarks
+#                                            add: GoogleTest, Google Benchmark, python3-vtk9 (read
+#                                            output back as ParaView would), Xvfb and xdotool (the
+#                                            windowed view's tests)
+# Runs apt-get as root, or through sudo for a normal user; installs only what is missing, so a
+# second call costs a second. CUDA is optional: when nvcc is present (it is not a Debian package
+# here), the CUDA backend can be built too (scripts/build.sh says when it is).
 set -euo pipefail
-pkgs=(cmake ninja-build g++ pkg-config
-      libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
-      libgtest-dev libgmock-dev libbenchmark-dev
-      python3-vtk9 python3-matplotlib
-      libglfw3-dev libepoxy-dev libimgui-dev libstb-dev xvfb xauth libgl1-mesa-dri libegl-mesa0 xdotool
-      libopenmpi-dev openmpi-bin)
+program=(cmake ninja-build g++ pkg-config
+         libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
+         libglfw3-dev libepoxy-dev libimgui-dev libstb-dev libegl-dev libgl1-mesa-dri libegl-mesa0
+         libopenmpi-dev openmpi-bin
+         python3-matplotlib ccache)
+tests=(libgtest-dev libgmock-dev libbenchmark-dev
+       python3-vtk9 xvfb xauth xdotool)
+case "${1:-}" in
+  --program) pkgs=("${program[@]}") ;;
+  "") pkgs=("${program[@]}" "${tests[@]}") ;;
+  *) echo "usage: $0 [--program]" >&2; exit 2 ;;
+esac
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 missing=()
@@ -17,5 +33,5 @@ for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then
   echo "installing: ${missing[*]}"
   $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi

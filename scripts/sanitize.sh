@@ -21,10 +21,21 @@ bash scripts/install_deps.sh
 # Debug with -O1 -g1 in place of -O0 -g: asserts on, runs fast enough, and the line tables that the
 # reports' stack traces need; full -g made the build ~45% slower (measured on src/cpu/cpu_solver.cpp)
 # for nothing the reports use.
+# ccache as in scripts/build.sh; a clone in another folder shares its entries (CCACHE_BASEDIR), and
+# with -g1 that also needs CCACHE_NOHASHDIR: the object's debug info then names the folder that
+# compiled it first, which only the reports' file paths show (the sources are the same by hash).
+launcher=()
+if command -v ccache >/dev/null 2>&1; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+fi
+t0=$(date +%s)
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-  -DGRIDSPH_SANITIZE=ON -DGRIDSPH_CUDA=OFF -DGRIDSPH_VIEW=OFF -DGRIDSPH_MPI=OFF -DGRIDSPH_BENCH=OFF >/dev/null
+  -DGRIDSPH_SANITIZE=ON -DGRIDSPH_CUDA=OFF -DGRIDSPH_VIEW=OFF -DGRIDSPH_MPI=OFF -DGRIDSPH_BENCH=OFF \
+  "${launcher[@]}" >/dev/null
 # Only the test programs (the CLI tests need the program too: a dependency of gridsph_tests).
 cmake --build build-sanitize -j "$(nproc)" --target gridsph_tests gridsph_tests_emu gridsph_emu_runtime_tests
+echo "sanitize: configure and build $(( $(date +%s) - t0 )) s" >&2
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

@@ -47,16 +47,8 @@ endif()
 # packing on the device, staging through pinned memory), and the view tests its live view through
 # the host. A test program, never installed.
 if(TARGET gridsph_cuda_emu)
-  add_executable(gridsph_emulated ${GRIDSPH_APP_SOURCES})
-  target_link_libraries(gridsph_emulated PRIVATE gridsph_lib gridsph_cuda_emu CLI11::CLI11)
-  if(GRIDSPH_MPI)
-    target_link_libraries(gridsph_emulated PRIVATE gridsph_mpi)
-  endif()
-  if(GRIDSPH_VIEW)
-    target_link_libraries(gridsph_emulated PRIVATE gridsph_view)
-    target_compile_definitions(gridsph_emulated PRIVATE GRIDSPH_HAVE_VIEW=1)
-  endif()
-  gridsph_warnings(gridsph_emulated)
+  add_executable(gridsph_emulated)  # the program's own objects (CMakeLists.txt), another backend
+  target_link_libraries(gridsph_emulated PRIVATE gridsph_app_objects gridsph_lib gridsph_cuda_emu)
 endif()
 
 # Python tests (tests/**/test_*.py) run with Debian's python3, which has python3-vtk9 and
