@@ -11,6 +11,19 @@ else()
 endif()
 option(GRIDSPH_CUDA "Build the CUDA backend (needs nvcc; runs only where a GPU is present)" ${_cuda_default})
 option(GRIDSPH_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+# A binary that must start on another machine (scripts/gpu_carry.sh builds one for the GPU
+# machine): the host code of every target, C++ and nvcc's host side alike, for x86-64-v3 (AVX2,
+# FMA: every x86 server of the last decade) instead of -march=native, which on an AVX-512 build
+# host makes a program that dies with SIGILL elsewhere. Overrides GRIDSPH_NATIVE.
+option(GRIDSPH_PORTABLE "Compile host code for -march=x86-64-v3 instead of -march=native" OFF)
+if(GRIDSPH_PORTABLE)
+  set(GRIDSPH_MARCH -march=x86-64-v3)
+elseif(GRIDSPH_NATIVE)
+  set(GRIDSPH_MARCH -march=native)
+else()
+  set(GRIDSPH_MARCH "")
+endif()
+message(STATUS "gridsph: host code generation ${GRIDSPH_MARCH}")
 option(GRIDSPH_TESTS "Build the tests" ON)
 option(GRIDSPH_BENCH "Build the micro-benchmarks (Google Benchmark)" ON)
 # A test configuration, not a backend of the program: the CUDA backend's sources compiled a second
@@ -86,8 +99,8 @@ target_compile_definitions(gridsph_lib PUBLIC GRIDSPH_VERSION="${PROJECT_VERSION
 # so a decomposed run is bit-identical to one process (src/cpu/row_chunks.hpp; costs 4-13 %).
 set_source_files_properties(src/cpu/cpu_solver.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 gridsph_warnings(gridsph_lib)
-if(GRIDSPH_NATIVE)
-  target_compile_options(gridsph_lib PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+if(GRIDSPH_MARCH)
+  target_compile_options(gridsph_lib PUBLIC $<$<COMPILE_LANGUAGE:CXX>:${GRIDSPH_MARCH}>)
 endif()
 # sqrt without errno and FP ops without trap semantics: the compiler may then inline square roots
 # and if-convert the kernel's branches (measured: the neighbour loops ~1.5x faster). Neither flag

@@ -66,10 +66,11 @@ if(GRIDSPH_CUDA)
   target_link_libraries(gridsph_cuda PUBLIC CUDA::cudart_static fmt::fmt)
   # Host code of the .cu files (HostParticles::init, fill_snapshot, ...) must round exactly as the
   # CPU backend's, so it gets the host C++ targets' code generation: -march=native where they have
-  # it, and GCC's default FMA contraction of the GNU dialect (nvcc passes -std=c++17 to g++).
+  # it (x86-64-v3 in a portable build), and GCC's default FMA contraction of the GNU dialect (nvcc
+  # passes -std=c++17 to g++).
   set(_gridsph_cuda_host_flags -ffp-contract=fast)
-  if(GRIDSPH_NATIVE)
-    list(APPEND _gridsph_cuda_host_flags -march=native)
+  if(GRIDSPH_MARCH)
+    list(APPEND _gridsph_cuda_host_flags ${GRIDSPH_MARCH})
   endif()
   list(JOIN _gridsph_cuda_host_flags "," _gridsph_cuda_host_joined)
   target_compile_options(gridsph_cuda PRIVATE
@@ -90,8 +91,8 @@ if(GRIDSPH_CUDA_EMULATION)
     target_link_libraries(gridsph_cuda_emu PUBLIC gridsph_cuda_emu_gl)
   endif()
   gridsph_warnings(gridsph_cuda_emu)
-  if(GRIDSPH_NATIVE)
-    target_compile_options(gridsph_cuda_emu PRIVATE -march=native)
+  if(GRIDSPH_MARCH)
+    target_compile_options(gridsph_cuda_emu PRIVATE ${GRIDSPH_MARCH})
   endif()
   target_compile_options(gridsph_cuda_emu PRIVATE -fno-math-errno -fno-trapping-math)
 endif()
