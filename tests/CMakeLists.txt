@@ -10,11 +10,11 @@ file(GLOB_RECURSE GRIDSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 if(NOT GRIDSPH_VIEW)  # tests/view/ tests the view library (the window itself: cli/test_view.py)
   list(FILTER GRIDSPH_TEST_SOURCES EXCLUDE REGEX "/view/[^/]*_test\\.cpp$")
 endif()
-add_library(gridsph_test_objects OBJECT ${GRIDSPH_TEST_SOURCES} support/backends.cpp)
+add_library(gridsph_test_objects OBJECT ${GRIDSPH_TEST_SOURCES} support/backends.cpp support/source_files.cpp)
 target_link_libraries(gridsph_test_objects PUBLIC gridsph_lib GTest::gtest)
 target_include_directories(gridsph_test_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(gridsph_test_objects PUBLIC
-  GRIDSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GRIDSPH_COMPILED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"  # the fallback of support/source_files.hpp only
   GRIDSPH_BINARY="$<TARGET_FILE:gridsph>")
 gridsph_warnings(gridsph_test_objects)
 if(GRIDSPH_VIEW)

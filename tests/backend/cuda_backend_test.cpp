@@ -15,6 +15,7 @@
 #include "cuda/cuda_solver.hpp"
 #include "support/backends.hpp"
 #include "support/short_runs.hpp"
+#include "support/source_files.hpp"
 
 using namespace gridsph;
 using namespace gridsph::testing;
@@ -29,7 +30,7 @@ constexpr int kSteps = 200;
 // three wall layers of 7 mm.
 SolverSetup small_case(int dim) {
   SolverSetup s = dim == 2 ? build_setup(read_case_string(small_dam_break_toml(12), "<test>"))
-                           : build_setup(read_case_file(std::string(GRIDSPH_SOURCE_DIR) + "/cases/dam_break_3d.toml",
+                           : build_setup(read_case_file(source_file("cases/dam_break_3d.toml"),
                                                         {"resolution.dx=0.00714375", "domain.min=[-0.03, -0.03, -0.03]",
                                                          "domain.max=[0.2586, 0.08715, 0.5715]"}));
   s.threads = 1;

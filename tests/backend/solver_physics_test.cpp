@@ -12,6 +12,7 @@
 #include "core/grid_frame.hpp"
 #include "support/backends.hpp"
 #include "support/short_runs.hpp"
+#include "support/source_files.hpp"
 
 using namespace gridsph;
 using namespace gridsph::testing;
@@ -111,7 +112,7 @@ TEST_P(Momentum, FreeCloudConservesMomentum) {
 // the tank.
 TEST_P(Physics, HydrostaticTankStaysAtRest) {
   const Combo c = GetParam();
-  const CaseConfig cfg = read_case_file(std::string(GRIDSPH_SOURCE_DIR) + "/cases/hydrostatic_tank_2d.toml");
+  const CaseConfig cfg = read_case_file(source_file("cases/hydrostatic_tank_2d.toml"));
   SolverSetup setup = build_setup(cfg);
   setup.threads = 1;  // tests run beside each other; the thread-count test is elsewhere
   auto solver = make_solver(setup, c.backend, c.mode);

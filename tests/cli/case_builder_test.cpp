@@ -8,6 +8,9 @@
 #include "case/input_error.hpp"
 #include "case/particle_builder.hpp"
 #include "core/kernel.hpp"
+#include "support/source_files.hpp"
+
+using gridsph::testing::source_file;
 
 namespace gridsph {
 namespace {
@@ -84,7 +87,7 @@ TEST(CaseBuilder, WallsAndRemovalNearBoundary) {
 
 TEST(CaseBuilder, NoFluidWithinHalfDxOfABoundaryInShippedCases) {
   for (const char* name : {"dam_break_2d", "hydrostatic_tank_2d", "dam_break_3d"}) {
-    CaseConfig c = read_case_file(std::string(GRIDSPH_SOURCE_DIR "/cases/") + name + ".toml");
+    CaseConfig c = read_case_file(source_file(std::string("cases/") + name + ".toml"));
     SolverSetup s = build_setup(c);
     EXPECT_GE(min_gap(s), 0.5 * c.dx * (1 - 1e-12)) << name;
   }
@@ -193,7 +196,7 @@ TEST(CaseBuilder, ShippedCasesParseAndBuild) {
   };
   for (const Expect& e : {Expect{"dam_break_2d", 2048, 1362}, Expect{"dam_break_2d_fine", 12800, 3378},
                           Expect{"dam_break_3d", 8192, 45900}, Expect{"hydrostatic_tank_2d", 625, 315}}) {
-    CaseConfig c = read_case_file(std::string(GRIDSPH_SOURCE_DIR "/cases/") + e.name + ".toml");
+    CaseConfig c = read_case_file(source_file(std::string("cases/") + e.name + ".toml"));
     SolverSetup s = build_setup(c);
     EXPECT_EQ(c.name, e.name);
     EXPECT_EQ(s.n_fluid(), e.fluid) << e.name;

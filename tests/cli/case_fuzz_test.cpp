@@ -20,6 +20,9 @@
 #include "case/case_reader.hpp"
 #include "case/input_error.hpp"
 #include "case/particle_builder.hpp"
+#include "support/source_files.hpp"
+
+using gridsph::testing::source_file;
 
 namespace gridsph {
 namespace {
@@ -105,7 +108,7 @@ class Mutator {
 
 std::vector<std::pair<std::string, std::string>> shipped_cases() {
   std::vector<std::pair<std::string, std::string>> v;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(GRIDSPH_SOURCE_DIR) + "/cases")) {
+  for (const auto& e : std::filesystem::directory_iterator(source_file("cases"))) {
     if (e.path().extension() != ".toml") continue;
     std::ifstream in(e.path());
     std::stringstream ss;

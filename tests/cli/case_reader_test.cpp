@@ -9,6 +9,9 @@
 #include "case/case_reader.hpp"
 #include "case/input_error.hpp"
 #include "case/particle_builder.hpp"
+#include "support/source_files.hpp"
+
+using gridsph::testing::source_file;
 
 namespace gridsph {
 namespace {
@@ -279,7 +282,7 @@ std::string read_file(const std::string& path) {
 }
 
 TEST(CaseReader, DefaultCaseIsTheShippedFile) {
-  EXPECT_EQ(std::string(default_case_toml()), read_file(GRIDSPH_SOURCE_DIR "/cases/dam_break_2d.toml"));
+  EXPECT_EQ(std::string(default_case_toml()), read_file(source_file("cases/dam_break_2d.toml")));
 }
 
 TEST(CaseReader, FileErrors) {

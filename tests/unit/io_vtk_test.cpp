@@ -15,6 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "io/vtk_writer.hpp"
+#include "support/source_files.hpp"
+
+using gridsph::testing::source_file;
 
 namespace fs = std::filesystem;
 using gridsph::PvdWriter;
@@ -45,7 +48,7 @@ fs::path temp_dir() {
 // Runs the readback script; fails the test (and returns null) unless it exits 0 with JSON.
 json readback(const std::string& args) {
   const std::string cmd =
-      std::string("/usr/bin/python3 ") + GRIDSPH_SOURCE_DIR + "/scripts/vtk_readback.py " + args;
+      "/usr/bin/python3 " + source_file("scripts/vtk_readback.py") + " " + args;
   std::FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) {
     ADD_FAILURE() << "popen failed: " << cmd;

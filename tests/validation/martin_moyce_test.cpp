@@ -21,6 +21,7 @@
 #include "io/csv_writer.hpp"
 #include "run/run_loop.hpp"
 #include "support/backends.hpp"
+#include "support/source_files.hpp"
 
 using namespace gridsph;
 using namespace gridsph::testing;
@@ -74,9 +75,8 @@ class MartinMoyce : public ::testing::TestWithParam<Combo> {};
 
 TEST_P(MartinMoyce, DamBreakFollowsTheExperiment) {
   const Combo c = GetParam();
-  const std::string src = GRIDSPH_SOURCE_DIR;
-  const auto out = std::filesystem::temp_directory_path() / ("gridsph_validation_mm_" + c.backend + "_" + c.mode);
-  CaseConfig cfg = read_case_file(src + "/cases/dam_break_2d.toml",
+    const auto out = std::filesystem::temp_directory_path() / ("gridsph_validation_mm_" + c.backend + "_" + c.mode);
+  CaseConfig cfg = read_case_file(source_file("cases/dam_break_2d.toml"),
                                   {"physics.alpha=0.1", "physics.beta=0.0", "resolution.dx=0.00119062500", "time.t_end=0.175",
                                    "time.output_interval=0.0025", "time.frame_every=0",
                                    "run.backend=\"" + c.backend + "\"", "run.precision=\"" + c.mode + "\""});
@@ -89,8 +89,8 @@ TEST_P(MartinMoyce, DamBreakFollowsTheExperiment) {
 
   const Series z = read_columns((out / "gauges.csv").string(), "T", "Z");
   const Series h = read_columns((out / "gauges.csv").string(), "T", "H");
-  const Series z_exp = read_columns(src + "/validation/martin_moyce_1952_front_n2.csv", "T", "Z");
-  const Series h_exp = read_columns(src + "/validation/martin_moyce_1952_height_n2.csv", "T", "H");
+  const Series z_exp = read_columns(source_file("validation/martin_moyce_1952_front_n2.csv"), "T", "Z");
+  const Series h_exp = read_columns(source_file("validation/martin_moyce_1952_height_n2.csv"), "T", "H");
   ASSERT_GT(z_exp.t.size(), 10u);
   int checked = 0;
   for (size_t i = 0; i < z_exp.t.size(); ++i) {
