@@ -22,6 +22,7 @@
 
 #include "core/grid_frame.hpp"
 #include "core/particle_view.hpp"
+#include "core/strided_index.hpp"
 #include "cuda/cuda_kernels.cuh"
 #include "cuda/device_buffer.cuh"
 #include "cuda/gl_buffer_link.hpp"
@@ -48,11 +49,13 @@ __global__ void stage_frame_kernel(FluidView<P, D> f, GridFrame<D> g, StagedFram
   if (i >= f.n) return;
   const auto xd = P::to_double(P::template load<D>(f.x, f.cell, i), g);
   double u[3] = {0, 0, 0};
-  for (int d = 0; d < 3; ++d) out.pos[3 * i + d] = d < D ? xd[d] : 0.0;
+  double* pos = out.pos + strided(i, 3);  // 64-bit offsets: 3 * i overflows int from 7.2e8 particles
+  float* value = out.value + strided(i, kFrameValues);
+  for (int d = 0; d < 3; ++d) pos[d] = d < D ? xd[d] : 0.0;
   for (int d = 0; d < D; ++d) u[d] = double(f.v[d][i]);
-  out.value[kFrameValues * i + 0] = float(sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
-  out.value[kFrameValues * i + 1] = float(double(f.p[i]));
-  out.value[kFrameValues * i + 2] = float(double(f.rho[i]));
+  value[0] = float(sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+  value[1] = float(double(f.p[i]));
+  value[2] = float(double(f.rho[i]));
   out.id[i] = f.id[i];
 }
 
@@ -61,7 +64,7 @@ __global__ void stage_boundary_kernel(BoundaryView<P, D> b, GridFrame<D> g, doub
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= b.n) return;
   const auto xd = P::to_double(P::template load<D>(b.x, b.cell, i), g);
-  for (int d = 0; d < 3; ++d) pos[3 * i + d] = d < D ? xd[d] : 0.0;
+  for (int d = 0; d < 3; ++d) pos[strided(i, 3) + d] = d < D ? xd[d] : 0.0;
   id[i] = b.id[i];
 }
 
@@ -76,9 +79,9 @@ __global__ void fluid_vertices_kernel(StagedFrame s, const int32_t* order, int n
   const int k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k >= n) return;
   const int i = order[k];
-  float* v = verts + kVertexFloats * k;
-  for (int d = 0; d < 3; ++d) v[d] = float(s.pos[3 * i + d] - origin.o[d]);
-  const float val = s.value[kFrameValues * i + which];
+  float* v = verts + strided(k, kVertexFloats);  // 4 * k overflows int from 5.4e8 particles
+  for (int d = 0; d < 3; ++d) v[d] = float(s.pos[strided(i, 3) + d] - origin.o[d]);
+  const float val = s.value[strided(i, kFrameValues) + which];
   v[3] = val;
   const bool finite = isfinite(val);
   lo[k] = finite ? val : INFINITY;
@@ -91,8 +94,8 @@ __global__ void boundary_vertices_kernel(const double* pos, const int32_t* order
   const int k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k >= m) return;
   const int i = order[k];
-  float* v = verts + kVertexFloats * k;
-  for (int d = 0; d < 3; ++d) v[d] = float(pos[3 * i + d] - origin.o[d]);
+  float* v = verts + strided(k, kVertexFloats);
+  for (int d = 0; d < 3; ++d) v[d] = float(pos[strided(i, 3) + d] - origin.o[d]);
   v[3] = 0.f;
 }
 
@@ -201,7 +204,7 @@ class CudaFrameSource final : public DeviceFrameSource {
     }
     size_t bytes = 0;
     float* verts = static_cast<float*>(link_.map(stream_, &bytes));
-    if (bytes < size_t(n + m) * kVertexFloats * sizeof(float)) {
+    if (bytes < (size_t(n) + size_t(m)) * kVertexFloats * sizeof(float)) {
       link_.unmap(stream_);
       throw std::runtime_error("device frames: the mapped vertex buffer is smaller than the frame");
     }
