@@ -4,9 +4,11 @@
 // (gridsph_tests), the emulated device otherwise (gridsph_tests_emu, in every build and CI run).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -206,7 +208,7 @@ TEST_P(CudaBackend, ParticleLeavingTheDomainIsRemovedLikeOnCpu) {
   s.fluid_vel.assign(s.fluid_pos.size(), 0.0);
   s.fluid_vel[0] = -1000.0;  // particle 0 crosses the lower x face (0.02 m away) in one step
   s.fluid_vel[size_t(5 * c.dim)] = -1000.0;  // and particle 5
-  std::vector<LostParticle> lost[2];
+  std::vector<LostParticle> lost[2], all_lost[2];  // at the first step; over all six
   Snapshot after[2];
   int k = 0;
   for (const char* backend : {"cpu", "cuda"}) {
@@ -215,36 +217,76 @@ TEST_P(CudaBackend, ParticleLeavingTheDomainIsRemovedLikeOnCpu) {
     EXPECT_TRUE(solver->take_lost().empty()) << backend;
     solver->end_step(kDt);
     solver->begin_step(kDt);
-    lost[k] = solver->take_lost();
+    lost[k] = all_lost[k] = solver->take_lost();
     EXPECT_EQ(solver->n_fluid(), s.n_fluid() - lost[k].size()) << backend << " " << describe(c);
-    for (int step = 0; step < 5; ++step) {
+    for (int step = 0; step < 5; ++step) {  // the two fast particles' neighbours may follow them out
       solver->end_step(kDt);
       solver->begin_step(kDt);
+      for (const LostParticle& p : solver->take_lost()) all_lost[k].push_back(p);
     }
-    (void)solver->take_lost();  // the two fast particles' neighbours may follow them out
-    after[k++] = snap_of(*solver);
+    after[k] = snap_of(*solver);
+    EXPECT_EQ(after[k].n_fluid, s.n_fluid() - all_lost[k].size()) << backend << " " << describe(c);
+    ++k;
   }
   // Particle 0 left (first in id order); whatever else the two 1000 m/s particles did to their
   // neighbours (the viscous and wall forces of such a pair are huge), it is the same on both
-  // backends.
-  ASSERT_EQ(lost[0].size(), lost[1].size()) << describe(c);
+  // backends, up to rounding: the two round the pair sums differently, and on a real GPU nvcc
+  // contracts into FMAs where the CPU's passes do not, so a neighbour that ends this step within
+  // rounding of a domain face or a density limit may be removed by one backend and not the other.
+  // Such a flip is allowed, and only such: every id in one list and not the other must lie within
+  // the run's rounding band (that of MatchesCpuAfter200Steps) of the threshold it crossed.
   ASSERT_GE(lost[0].size(), 1u) << describe(c);
+  ASSERT_GE(lost[1].size(), 1u) << describe(c);
   for (int b = 0; b < 2; ++b) {
     EXPECT_EQ(lost[b][0].id, 0u);
     EXPECT_EQ(lost[b][0].reason, LostParticle::kLeftDomain);
     EXPECT_LT(lost[b][0].pos[0], s.grid_origin[0]);
     EXPECT_NEAR(lost[b][0].vel[0], -1000.0, 1e-3);
   }
-  for (size_t i = 0; i < lost[0].size(); ++i) {
-    EXPECT_EQ(lost[0][i].id, lost[1][i].id) << describe(c);
-    EXPECT_EQ(lost[0][i].reason, lost[1][i].reason) << describe(c);
-  }
+  const double band = (c.mode == "double" ? 1e-9 : 1e-3);  // relative to dx, and to rho_max
+  for (int b = 0; b < 2; ++b)
+    for (const LostParticle& p : all_lost[b]) {
+      const LostParticle* q = nullptr;
+      for (const LostParticle& o : all_lost[1 - b])
+        if (o.id == p.id) q = &o;
+      if (q) {
+        EXPECT_EQ(p.reason, q->reason) << describe(c) << ": particle " << p.id;
+        continue;
+      }
+      double margin = 0;  // how far past its threshold p was when it was removed
+      if (p.reason == LostParticle::kLeftDomain) {
+        for (int d = 0; d < s.dim; ++d) {  // the largest overshoot of a face of the domain
+          const double lo = s.grid_origin[d], hi = lo + s.ncell[d] * s.cell_size;
+          margin = std::max({margin, lo - p.pos[d], p.pos[d] - hi});
+        }
+        margin /= s.physics.dx;
+      } else {
+        margin = std::min(std::abs(p.rho - s.physics.rho_max), std::abs(p.rho - s.physics.rho_min)) / s.physics.rho_max;
+      }
+      EXPECT_LT(margin, band) << describe(c) << ": particle " << p.id << " removed only by "
+                              << (b == 0 ? "cpu" : "cuda") << " (" << lost_reason_text(p.reason)
+                              << "), not within rounding of the threshold";
+    }
   // The drift x + dt v is the same arithmetic on both, up to contraction into an FMA (the CPU's
   // passes are compiled without it, the device contracts): within an ulp or two of x.
   EXPECT_NEAR(lost[0][0].pos[0], lost[1][0].pos[0], 4 * std::numeric_limits<float>::epsilon() * std::abs(lost[0][0].pos[0]))
       << "the drift is the same arithmetic on both";
-  EXPECT_EQ(after[0].id, after[1].id);
-  EXPECT_LT(rms_position_difference(after[0], after[1]) / s.physics.dx, c.mode == "double" ? 1e-9 : 1e-3);
+  // The particles both still hold (all of them, unless a flip above) went on alike.
+  std::map<uint32_t, size_t> at_cpu;
+  for (size_t i = 0; i < after[0].n_fluid; ++i) at_cpu[after[0].id[i]] = i;
+  double sum = 0;
+  size_t common = 0;
+  for (size_t i = 0; i < after[1].n_fluid; ++i) {
+    const auto it = at_cpu.find(after[1].id[i]);
+    if (it == at_cpu.end()) continue;
+    ++common;
+    for (int d = 0; d < 3; ++d) {
+      const double e = after[0].pos[3 * it->second + d] - after[1].pos[3 * i + d];
+      sum += e * e;
+    }
+  }
+  ASSERT_GT(common, 0u) << describe(c);
+  EXPECT_LT(std::sqrt(sum / double(common)) / s.physics.dx, band) << describe(c);
 }
 
 TEST_P(CudaBackend, ReportsPhaseTimesAndStorage) {
