@@ -89,3 +89,11 @@ if(GRIDSPH_MPI)
     set_tests_properties(mpi.${name} PROPERTIES TIMEOUT 1200 LABELS mpi RUN_SERIAL TRUE ENVIRONMENT "${_mpi_env}")
   endforeach()
 endif()
+
+# The GPU machine's one script (bench/cuda_bench.sh) rehearsed end to end on the emulated device,
+# its small matrix: its files under $OUT, its parts' time limits, its test filter (tests/device/).
+if(TARGET gridsph_emulated AND TARGET gridsph_tests_emu)
+  add_test(NAME device.cuda_bench_rehearsal COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/device/check_cuda_bench.py)
+  set_tests_properties(device.cuda_bench_rehearsal PROPERTIES TIMEOUT 700 LABELS emulated RUN_SERIAL TRUE
+    ENVIRONMENT "GRIDSPH_BIN=$<TARGET_FILE:gridsph_emulated>;GRIDSPH_TESTS=$<TARGET_FILE:gridsph_tests_emu>;GRIDSPH_HOST_TESTS=$<TARGET_FILE:gridsph_tests>;GRIDSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
