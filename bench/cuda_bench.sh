@@ -92,8 +92,10 @@ run() {
 }
 
 # bench PART BACKEND MODE N DIM [--steps K --warmup W]: one `gridsph bench` call, a CSV row and a
-# summary line. Skipped when this part has less than MIN_ROW seconds left.
+# summary line. Skipped when this part has less than MIN_ROW seconds left; at most ROW_MAX
+# seconds, so that one slow row cannot take the rows after it.
 MIN_ROW=${MIN_ROW:-8}
+ROW_MAX=${ROW_MAX:-60}
 ROWS_RUN=0 ROWS_SKIPPED=0 ROWS_FAILED=0
 bench() {
   local part=$1 backend=$2 mode=$3 n=$4 dim=$5
@@ -106,6 +108,7 @@ bench() {
     echo "$part,$backend,$mode,$dim,$n,,,,,skipped" >>"$CSV"
     return
   fi
+  [ "$lim" -gt "$ROW_MAX" ] && lim=$ROW_MAX
   local cmd=("$BIN" bench)
   [ "$dim" = 3 ] && cmd+=("$CASE3D")
   cmd+=(--backend "$backend" --precision "$mode" --particles "$n" --json "$@")
