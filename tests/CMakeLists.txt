@@ -97,3 +97,16 @@ if(TARGET gridsph_emulated AND TARGET gridsph_tests_emu)
   set_tests_properties(device.cuda_bench_rehearsal PROPERTIES TIMEOUT 700 LABELS emulated RUN_SERIAL TRUE
     ENVIRONMENT "GRIDSPH_BIN=$<TARGET_FILE:gridsph_emulated>;GRIDSPH_TESTS=$<TARGET_FILE:gridsph_tests_emu>;GRIDSPH_HOST_TESTS=$<TARGET_FILE:gridsph_tests>;GRIDSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# The bundle that scripts/gpu_carry.sh makes for the GPU machine starts without the project's
+# libraries and source tree. It builds the CUDA backend with nvcc for sm_90 in a build tree of its
+# own (minutes on two cores; incremental afterwards), so it is registered only on request.
+option(GRIDSPH_CARRY_TEST "Register the test of scripts/gpu_carry.sh's bundle (builds it with nvcc)" OFF)
+if(GRIDSPH_CARRY_TEST)
+  if(NOT CMAKE_CUDA_COMPILER)
+    message(FATAL_ERROR "GRIDSPH_CARRY_TEST needs nvcc (/usr/local/cuda/bin)")
+  endif()
+  add_test(NAME device.gpu_carry COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/device/check_gpu_carry.sh
+                                         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/carry-test)
+  set_tests_properties(device.gpu_carry PROPERTIES TIMEOUT 3600 LABELS carry RUN_SERIAL TRUE)
+endif()
