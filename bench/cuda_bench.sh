@@ -149,6 +149,13 @@ else
   fail_part "nvidia-smi absent"
 fi
 run 5 nproc
+# What the bundle is (commit, flags, floors, ptxas's kernel report), when it is the carried one.
+manifest=$(dirname "$BIN")/MANIFEST.txt
+if [ -f "$manifest" ]; then
+  log "\$ cat $manifest"
+  cat "$manifest" >>"$LOG"
+  note_part "bundle $(sed -n 's/^commit: *//p' "$manifest" | cut -c1-12)"
+fi
 for b in "$BIN" "$TESTS"; do
   if [ ! -x "$b" ]; then
     fail_part "$b missing"
