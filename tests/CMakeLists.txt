@@ -92,7 +92,9 @@ endif()
 
 # The GPU machine's one script (bench/cuda_bench.sh) rehearsed end to end on the emulated device,
 # its small matrix: its files under $OUT, its parts' time limits, its test filter (tests/device/).
-if(TARGET gridsph_emulated AND TARGET gridsph_tests_emu)
+# Not in a sanitizer build: it tests the script, not memory safety, and scripts/sanitize.sh builds
+# only the test programs.
+if(TARGET gridsph_emulated AND TARGET gridsph_tests_emu AND NOT GRIDSPH_SANITIZE)
   add_test(NAME device.cuda_bench_rehearsal COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/device/check_cuda_bench.py)
   set_tests_properties(device.cuda_bench_rehearsal PROPERTIES TIMEOUT 700 LABELS emulated RUN_SERIAL TRUE
     ENVIRONMENT "GRIDSPH_BIN=$<TARGET_FILE:gridsph_emulated>;GRIDSPH_TESTS=$<TARGET_FILE:gridsph_tests_emu>;GRIDSPH_HOST_TESTS=$<TARGET_FILE:gridsph_tests>;GRIDSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
