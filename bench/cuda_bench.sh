@@ -40,7 +40,7 @@ FILTER=${TEST_FILTER:-*/Cuda_*}
 REHEARSAL=${REHEARSAL:-0}
 CASE3D=$ROOT/cases/dam_break_3d.toml
 MODES="double single grid gridf"
-export PATH=$PATH:/usr/local/cuda/bin
+export PATH=$PATH:/usr/local/cuda/bin:/usr/local/cuda/compute-sanitizer  # the tools, wherever the toolkit put them
 
 mkdir -p "$OUT"
 LOG=$OUT/cuda_bench.log
