@@ -218,59 +218,80 @@ timeout 60 "$TESTS" --gtest_list_tests --gtest_filter="$FILTER" >"$TMP/list.txt"
 awk '/^[^ ]/ {suite = $1} /^  [^ ]/ {print suite $1}' "$TMP/list.txt" >"$TMP/names.txt"
 selected=$(wc -l <"$TMP/names.txt")
 say "TESTS selected $selected by filter '$FILTER' in $(basename "$TESTS")"
-passed=0 failed=0 unfinished=0
-: >"$TMP/rerun.txt"
+# A group gets at most GROUP_MAX seconds, so that one that hangs leaves time for the others.
+GROUP_MAX=${GROUP_MAX:-$(part_limit 90)}
+RERUN_MAX=${RERUN_MAX:-$GROUP_MAX}  # and a re-run alone, RERUN_MAX
+passed=0 failed=0 unfinished=0 alone=0
+: >"$TMP/failed.txt"
+: >"$TMP/lost.txt"
 if [ "$selected" -eq 0 ]; then
   fail_part "the filter selects no test (no CUDA device found by the test program?)"
 else
   g=0
   for suite in $(sed 's/\.[^.]*$//' "$TMP/names.txt" | awk '!seen[$0]++'); do
     g=$((g + 1))
-    names=$(awk -v s="$suite." 'index($0, s) == 1' "$TMP/names.txt" | paste -sd:)
+    awk -v s="$suite." 'index($0, s) == 1' "$TMP/names.txt" >"$TMP/group.txt"
     lim=$(left)
     if [ "$lim" -lt 5 ]; then
-      n=$(awk -v s="$suite." 'index($0, s) == 1' "$TMP/names.txt" | wc -l)
+      n=$(wc -l <"$TMP/group.txt")
       unfinished=$((unfinished + n))
       say "  group $suite: SKIPPED ($n tests, the part's time is spent)"
       continue
     fi
-    log "\$ $TESTS --gtest_filter=<the $suite tests> --gtest_output=xml:group$g.xml"
-    timeout -k 5 "$lim" "$TESTS" --gtest_filter="$names" --gtest_output="xml:$TMP/group$g.xml" </dev/null >"$TMP/group.out" 2>&1
+    [ "$lim" -gt "$GROUP_MAX" ] && lim=$GROUP_MAX
+    log "\$ $TESTS --gtest_filter=<the $suite tests> --gtest_output=xml:group$g.xml  (limit $lim s)"
+    timeout -k 5 "$lim" "$TESTS" --gtest_filter="$(paste -sd: "$TMP/group.txt")" --gtest_output="xml:$TMP/group$g.xml" \
+      </dev/null >"$TMP/group.out" 2>&1
     rc=$?
     cat "$TMP/group.out" >>"$LOG"
     log "(exit $rc)"
     ok=$(grep -c '^\[       OK \]' "$TMP/group.out")
-    bad=$(grep -E '^\[  FAILED  \] [^ ,]+ \(' "$TMP/group.out" | awk '{print $3}')
-    nbad=$(grep -c . <<<"$bad")
+    grep -E '^\[  FAILED  \] [^ ,]+ \(' "$TMP/group.out" | awk '{print $3}' >"$TMP/group_failed.txt"
+    nbad=$(grep -c . "$TMP/group_failed.txt")
+    # A test that neither passed nor failed: the process died (a fault) or ran out of time in it.
+    while read -r t; do
+      grep -qF -e "[       OK ] $t (" -e "[  FAILED  ] $t (" "$TMP/group.out" || echo "$t"
+    done <"$TMP/group.txt" >"$TMP/group_lost.txt"
+    nlost=$(grep -c . "$TMP/group_lost.txt")
     passed=$((passed + ok))
     failed=$((failed + nbad))
-    [ -n "$bad" ] && echo "$bad" >>"$TMP/rerun.txt"
-    # A test that neither passed nor failed: the process died (a fault) or ran out of time in it.
-    awk -v s="$suite." 'index($0, s) == 1' "$TMP/names.txt" | while read -r t; do
-      grep -qF -e "[       OK ] $t (" -e "[  FAILED  ] $t (" "$TMP/group.out" || echo "$t"
-    done >"$TMP/lost.txt"
-    nlost=$(grep -c . "$TMP/lost.txt")
-    unfinished=$((unfinished + nlost))
-    cat "$TMP/lost.txt" >>"$TMP/rerun.txt"
-    say "  group $suite: $ok passed, $nbad failed, $nlost unfinished (exit $rc)"
+    cat "$TMP/group_failed.txt" >>"$TMP/failed.txt"
+    cat "$TMP/group_lost.txt" >>"$TMP/lost.txt"
+    say "  group $suite: $ok passed, $nbad failed, $nlost unfinished (exit $rc$([ $rc = 124 ] && echo ', out of time'))"
   done
-  # The failed and the unfinished, each alone, with synchronous launches: the first faulting
-  # kernel is then the one the error names.
-  while read -r t; do
-    [ -z "$t" ] && continue
-    lim=$(left)
-    [ "$lim" -lt 5 ] && { say "  rerun $t: SKIPPED (time)"; continue; }
-    if CUDA_LAUNCH_BLOCKING=1 run "$lim" "$TESTS" --gtest_filter="$t"; then
-      say "  rerun $t alone, CUDA_LAUNCH_BLOCKING=1: passed"
-    else
-      say "  rerun $t alone, CUDA_LAUNCH_BLOCKING=1: FAILED (exit $?)"
-    fi
-  done <"$TMP/rerun.txt"
-  # One JUnit file: every group's suites inside one <testsuites>.
+  # Each failed and each unfinished test alone, with synchronous launches: the first faulting
+  # kernel is then the one the error names. A failure stays a failure (the re-run is for the
+  # diagnosis: a pass alone says an earlier test poisoned the context); an unfinished test that
+  # passes alone counts as passed, and its XML joins the others.
+  j=0
+  for list in failed lost; do
+    while read -r t; do
+      [ -z "$t" ] && continue
+      j=$((j + 1))
+      lim=$(left)
+      if [ "$lim" -lt 5 ]; then
+        say "  rerun $t: SKIPPED (time)"
+        [ $list = lost ] && unfinished=$((unfinished + 1))
+        continue
+      fi
+      [ "$lim" -gt "$RERUN_MAX" ] && lim=$RERUN_MAX
+      xml=()
+      [ $list = lost ] && xml=(--gtest_output="xml:$TMP/rerun$j.xml")
+      if run "$lim" env CUDA_LAUNCH_BLOCKING=1 "$TESTS" --gtest_filter="$t" "${xml[@]}"; then
+        say "  rerun $t alone ($list), CUDA_LAUNCH_BLOCKING=1: passed"
+        [ $list = lost ] && passed=$((passed + 1)) alone=$((alone + 1))
+      else
+        rc=$?
+        say "  rerun $t alone ($list), CUDA_LAUNCH_BLOCKING=1: FAILED (exit $rc)"
+        [ $list = lost ] && failed=$((failed + 1))
+      fi
+    done <"$TMP/$list.txt"
+  done
+  # One JUnit file: every group's suites (and the unfinished tests' re-runs) in one <testsuites>.
   {
     echo '<?xml version="1.0" encoding="UTF-8"?>'
     echo '<testsuites name="gridsph CUDA tests">'
-    for f in "$TMP"/group*.xml; do
+    for f in "$TMP"/group*.xml "$TMP"/rerun*.xml; do
       [ -f "$f" ] && sed -e '/^<?xml/d' -e '/^<testsuites/d' -e '/^<\/testsuites>/d' "$f"
     done
     echo '</testsuites>'
@@ -278,7 +299,7 @@ else
   [ $failed -gt 0 ] && fail_part "$failed failed"
   [ $unfinished -gt 0 ] && fail_part "$unfinished unfinished"
 fi
-say "TESTS passed $passed failed $failed unfinished $unfinished of $selected"
+say "TESTS passed $passed failed $failed unfinished $unfinished of $selected ($alone of the passed alone, after their group ran out)"
 end_part
 
 # ---- 5 bench --------------------------------------------------------------------------------

@@ -151,6 +151,28 @@ with tempfile.TemporaryDirectory() as tmp:
           f"... saying what it skipped ({skipped} lines), the CSV alike")
     check(re.search(r"^DONE in \d+ s", summary, re.M), "... and its last line")
 
+# A group that runs out of its time (GROUP_MAX, as a hung kernel would make it): its unfinished
+# tests are re-run one by one, alone, with CUDA_LAUNCH_BLOCKING=1, and count by that result.
+with tempfile.TemporaryDirectory() as tmp:
+    out = os.path.join(tmp, "out")
+    env = dict(os.environ, OUT=out, MATRIX="small", REHEARSAL="1", BUDGET=str(BUDGET), GROUP_MAX="1", RERUN_MAX="120",
+               TEST_FILTER="Device/CudaBackend.MatchesCpuAfter200Steps/*",  # ~6 s in all, each 3D one ~1 s
+               GRIDSPH_BIN=BIN, GRIDSPH_TESTS=TESTS, GRIDSPH_EMU_PROTECT="0", OMP_NUM_THREADS="2")
+    p = subprocess.run(["bash", os.path.join(SRC, "bench", "cuda_bench.sh")], env=env, capture_output=True, text=True,
+                       timeout=BUDGET + 60, cwd=tmp)
+    summary = open(os.path.join(out, "summary.txt")).read()
+    print("\n".join(l for l in summary.splitlines() if "group" in l or "rerun" in l or l.startswith("TESTS")))
+    log = open(os.path.join(out, "cuda_bench.log")).read()
+    reruns = re.findall(r"^  rerun (\S+) alone \(lost\), CUDA_LAUNCH_BLOCKING=1: (\w+)", summary, re.M)
+    check(re.search(r"^  group Device/CudaBackend: .*out of time", summary, re.M), "a group past GROUP_MAX is stopped")
+    check(reruns and all(r[1] == "passed" for r in reruns), f"its {len(reruns)} unfinished tests re-run alone and pass")
+    check(log.count("$ env CUDA_LAUNCH_BLOCKING=1 ") == len(reruns), "... each in a process of its own, CUDA_LAUNCH_BLOCKING=1")
+    m = re.search(r"^TESTS passed (\d+) failed (\d+) unfinished (\d+) of (\d+)", summary, re.M)
+    check(m and m.group(1) == m.group(4) == "8" and m.group(2) == m.group(3) == "0", f"they count as passed: {m and m.group(0)}")
+    cases = ET.parse(os.path.join(out, "tests.xml")).getroot().findall(".//testcase")
+    check(len(cases) == len(reruns), f"tests.xml holds the re-runs' results ({len(cases)} test cases)")
+    check(p.returncode == 0, f"and the script exits 0 (exit {p.returncode})")
+
 n_ok = sum(results)
 print(f"{n_ok} passed, {len(results) - n_ok} failed")
 sys.exit(0 if n_ok == len(results) else 1)
