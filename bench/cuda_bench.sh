@@ -10,7 +10,8 @@
 #   3 memcheck  compute-sanitizer --tool memcheck on a tiny case in two modes
 #   4 tests     the CUDA tests (a filter that must select more than 0), one process per test
 #               suite (a kernel fault poisons the CUDA context for every later test of its
-#               process); a failing test is re-run alone with CUDA_LAUNCH_BLOCKING=1
+#               process), each under GROUP_MAX; a failing or unfinished test (its process died
+#               or ran out of time) is re-run alone with CUDA_LAUNCH_BLOCKING=1
 #   5 bench     2D at 1e5, 1e6, 4e6 and 3D at 1e6 particles in every mode, and the CPU at 1e6
 #               for the ratio; a row that its part's remaining time cannot hold is skipped, and
 #               the summary says so
@@ -29,6 +30,10 @@
 #                       a CUDA combo, tests/support/backends.hpp; a device-less program has none)
 #        REHEARSAL=1    no GPU here: nvidia-smi and compute-sanitizer may be absent (said, not
 #                       failed)
+#        GROUP_MAX, RERUN_MAX  seconds for one test process (90 at the full budget), one re-run
+#        MIN_ROW, ROW_MAX      a bench row needs MIN_ROW seconds left (8) and gets ROW_MAX (60)
+# On the GPU machine: run `bash bench/cuda_bench.sh` from the repository root, carrying gpu-carry,
+# with a timeout of 600 s (the device sets OUT).
 set -u
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 OUT=${OUT:-$ROOT/out/cuda_bench}
