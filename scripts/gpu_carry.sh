@@ -58,7 +58,7 @@ cp "$BUILD/gridsph" "$BUILD/tests/gridsph_tests" "$CARRY/"
 strip --strip-unneeded "$CARRY/gridsph" "$CARRY/gridsph_tests"  # host symbols only; the fatbin stays
 cp -r "$ROOT/cases" "$ROOT/validation" "$CARRY/"
 
-# The libraries: everything ldd resolves except the dynamic loader and glibc's own libraries,
+# The libraries: everything ldd resolves but the dynamic loader, glibc and the C++ runtime (above),
 # copied under their soname.
 base_re='^(linux-vdso\.so|ld-linux-x86-64\.so|libc\.so|libm\.so|libpthread\.so|libdl\.so|librt\.so|libutil\.so|libstdc\+\+\.so|libgcc_s\.so)'
 for bin in "$CARRY/gridsph" "$CARRY/gridsph_tests"; do
