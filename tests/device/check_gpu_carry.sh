@@ -56,6 +56,7 @@ for p in gridsph gridsph_tests; do
   check "$p: every library outside glibc and the C++ runtime from the bundle's lib/" bash -c "
     env -i LD_LIBRARY_PATH= ldd '$B/$p' | awk '\$2 == \"=>\" {print \$1, \$3}' |
       grep -Ev '^(libc|libm|libpthread|libdl|librt|libutil|libstdc\\+\\+|libgcc_s)\\.so' | grep -v ' $B/lib/' | grep . && exit 1 || exit 0"
+  check "$p: the device code (.nv_fatbin) survived the strip" bash -c "readelf -SW '$B/$p' | grep -q '\.nv_fatbin'"
   check "$p: no AVX-512 instruction (x86-64-v3 host code)" bash -c "! objdump -d --no-show-raw-insn '$B/$p' | grep -q '%zmm'"
 done
 check "gridsph --version starts with an empty environment" bare "$B/gridsph" --version
