@@ -10,11 +10,11 @@ file(GLOB_RECURSE GRIDSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 if(NOT GRIDSPH_VIEW)  # tests/view/ tests the view library (the window itself: cli/test_view.py)
   list(FILTER GRIDSPH_TEST_SOURCES EXCLUDE REGEX "/view/[^/]*_test\\.cpp$")
 endif()
-add_library(gridsph_test_objects OBJECT ${GRIDSPH_TEST_SOURCES} support/backends.cpp)
+add_library(gridsph_test_objects OBJECT ${GRIDSPH_TEST_SOURCES} support/backends.cpp support/source_files.cpp)
 target_link_libraries(gridsph_test_objects PUBLIC gridsph_lib GTest::gtest)
 target_include_directories(gridsph_test_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(gridsph_test_objects PUBLIC
-  GRIDSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GRIDSPH_COMPILED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"  # the fallback of support/source_files.hpp only
   GRIDSPH_BINARY="$<TARGET_FILE:gridsph>")
 gridsph_warnings(gridsph_test_objects)
 if(GRIDSPH_VIEW)
@@ -80,4 +80,27 @@ if(GRIDSPH_MPI)
     add_test(NAME mpi.${name} COMMAND /usr/bin/python3 ${py})
     set_tests_properties(mpi.${name} PROPERTIES TIMEOUT 1200 LABELS mpi RUN_SERIAL TRUE ENVIRONMENT "${_mpi_env}")
   endforeach()
+endif()
+
+# The GPU machine's one script (bench/cuda_bench.sh) rehearsed end to end on the emulated device,
+# its small matrix: its files under $OUT, its parts' time limits, its test filter (tests/device/).
+# Not in a sanitizer build: it tests the script, not memory safety, and scripts/sanitize.sh builds
+# only the test programs.
+if(TARGET gridsph_emulated AND TARGET gridsph_tests_emu AND NOT GRIDSPH_SANITIZE)
+  add_test(NAME device.cuda_bench_rehearsal COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/device/check_cuda_bench.py)
+  set_tests_properties(device.cuda_bench_rehearsal PROPERTIES TIMEOUT 700 LABELS emulated RUN_SERIAL TRUE
+    ENVIRONMENT "GRIDSPH_BIN=$<TARGET_FILE:gridsph_emulated>;GRIDSPH_TESTS=$<TARGET_FILE:gridsph_tests_emu>;GRIDSPH_HOST_TESTS=$<TARGET_FILE:gridsph_tests>;GRIDSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
+# The bundle that scripts/gpu_carry.sh makes for the GPU machine starts without the project's
+# libraries and source tree. It builds the CUDA backend with nvcc for sm_90 in a build tree of its
+# own (minutes on two cores; incremental afterwards), so it is registered only on request.
+option(GRIDSPH_CARRY_TEST "Register the test of scripts/gpu_carry.sh's bundle (builds it with nvcc)" OFF)
+if(GRIDSPH_CARRY_TEST)
+  if(NOT CMAKE_CUDA_COMPILER)
+    message(FATAL_ERROR "GRIDSPH_CARRY_TEST needs nvcc (/usr/local/cuda/bin)")
+  endif()
+  add_test(NAME device.gpu_carry COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/device/check_gpu_carry.sh
+                                         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/carry-test)
+  set_tests_properties(device.gpu_carry PROPERTIES TIMEOUT 3600 LABELS carry RUN_SERIAL TRUE)
 endif()
