@@ -95,7 +95,14 @@ endif()
 # The bundle that scripts/gpu_carry.sh makes for the GPU machine starts without the project's
 # libraries and source tree. It builds the CUDA backend with nvcc for sm_90 in a build tree of its
 # own (minutes on two cores; incremental afterwards), so it is registered only on request.
-option(GRIDSPH_CARRY_TEST "Register the test of scripts/gpu_carry.sh's bundle (builds it with nvcc)" OFF)
+# On wherever nvcc is found, so CI runs it: it is also the build of the CUDA code that the GPU
+# machine will run (x86-64-v3 host code, sm_90).
+if(CMAKE_CUDA_COMPILER)
+  set(_carry_default ON)
+else()
+  set(_carry_default OFF)
+endif()
+option(GRIDSPH_CARRY_TEST "Register the test of scripts/gpu_carry.sh's bundle (builds it with nvcc)" ${_carry_default})
 if(GRIDSPH_CARRY_TEST)
   if(NOT CMAKE_CUDA_COMPILER)
     message(FATAL_ERROR "GRIDSPH_CARRY_TEST needs nvcc (/usr/local/cuda/bin)")
