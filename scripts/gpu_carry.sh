@@ -35,6 +35,14 @@ LIMIT_MB=64
 export PATH=/usr/local/cuda/bin:$PATH
 command -v nvcc >/dev/null || { echo "gpu_carry: nvcc not found (/usr/local/cuda/bin)" >&2; exit 2; }
 
+# ccache where installed, as scripts/build.sh: CCACHE_BASEDIR makes a copy of the tree in another
+# folder (tests/device/check_gpu_carry.sh builds from one) hit the same entries.
+launcher=()
+if command -v ccache >/dev/null 2>&1; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_CUDA_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR="$ROOT"
+fi
+
 t0=$(date +%s)
 mkdir -p "$BUILD"
 # -Xptxas=-v: ptxas reports each kernel's registers, spills and stack in the build log (the only
@@ -43,7 +51,7 @@ nice -n "$NICE" cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release
   -DGRIDSPH_CUDA=ON -DGRIDSPH_PORTABLE=ON -DCMAKE_CUDA_ARCHITECTURES=90-real \
   -DGRIDSPH_CUDA_EMULATION=OFF -DGRIDSPH_VIEW=OFF -DGRIDSPH_MPI=OFF -DGRIDSPH_BENCH=OFF -DGRIDSPH_TESTS=ON \
   -DCMAKE_CUDA_FLAGS=-Xptxas=-v \
-  "-DCMAKE_BUILD_RPATH=\$ORIGIN/lib" -DCMAKE_EXE_LINKER_FLAGS=-Wl,--disable-new-dtags \
+  "-DCMAKE_BUILD_RPATH=\$ORIGIN/lib" -DCMAKE_EXE_LINKER_FLAGS=-Wl,--disable-new-dtags "${launcher[@]}" \
   >"$BUILD/carry_configure.log" 2>&1 || { cat "$BUILD/carry_configure.log" >&2; exit 1; }
 nice -n "$NICE" ninja -C "$BUILD" -j "$JOBS" gridsph gridsph_tests >"$BUILD/carry_build.log" 2>&1 ||
   { tail -50 "$BUILD/carry_build.log" >&2; exit 1; }

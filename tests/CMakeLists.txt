@@ -24,7 +24,14 @@ endif()
 add_executable(gridsph_tests support/main_host.cpp)
 target_link_libraries(gridsph_tests PRIVATE gridsph_test_objects gridsph_lib ${GRIDSPH_CUDA_BACKEND} GTest::gtest)
 add_dependencies(gridsph_tests gridsph)
-gtest_discover_tests(gridsph_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+# scripts/test.sh runs ctest -j nproc. The Martin & Moyce validation runs (thousands of steps, a
+# minute or more each) run alone: two of them side by side, with the emulated device's OpenMP
+# teams spinning on the same cores, took 3x as long each (measured: 1,033 s in all against 392 s).
+set(_long_runs "*MartinMoyce*")
+gtest_discover_tests(gridsph_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 TEST_FILTER "-${_long_runs}"
+                     PROPERTIES TIMEOUT 900)
+gtest_discover_tests(gridsph_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 TEST_FILTER "${_long_runs}"
+                     PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
 if(TARGET gridsph_cuda_emu)
   add_executable(gridsph_tests_emu support/main_emulated.cpp)
@@ -39,7 +46,7 @@ if(TARGET gridsph_cuda_emu)
                        PROPERTIES TIMEOUT 900 LABELS emulated)
   gtest_discover_tests(gridsph_tests_emu TEST_PREFIX "emu." NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
                        TEST_FILTER "${_emu_long}"
-                       PROPERTIES TIMEOUT 900 LABELS emulated ENVIRONMENT GRIDSPH_EMU_PROTECT=0)
+                       PROPERTIES TIMEOUT 900 LABELS emulated RUN_SERIAL TRUE ENVIRONMENT GRIDSPH_EMU_PROTECT=0)
 endif()
 
 # The gridsph program itself with its CUDA backend on the emulated device: the MPI tests run
@@ -97,7 +104,7 @@ endif()
 # own (minutes on two cores; incremental afterwards), so it is registered only on request.
 # On wherever nvcc is found, so CI runs it: it is also the build of the CUDA code that the GPU
 # machine will run (x86-64-v3 host code, sm_90).
-if(CMAKE_CUDA_COMPILER)
+if(CMAKE_CUDA_COMPILER AND NOT GRIDSPH_SANITIZE)  # not again in scripts/sanitize.sh's build
   set(_carry_default ON)
 else()
   set(_carry_default OFF)
