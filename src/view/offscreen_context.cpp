@@ -71,19 +71,26 @@ bool OffscreenContext::try_display(void* display_handle, const std::string& name
     eglTerminate(d);
     return false;
   }
-  if (epoxy_gl_version() < 33) {
-    why += fmt::format("; {}: OpenGL {}.{} only", name, epoxy_gl_version() / 10, epoxy_gl_version() % 10);
-    eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    if (surface != EGL_NO_SURFACE) eglDestroySurface(d, surface);
-    eglDestroyContext(d, ctx);
-    eglTerminate(d);
-    return false;
-  }
   display_ = d;
   context_ = ctx;
   surface_ = surface;
+  if (epoxy_gl_version() < 33) {
+    why += fmt::format("; {}: OpenGL {}.{} only", name, epoxy_gl_version() / 10, epoxy_gl_version() % 10);
+    release();
+    return false;
+  }
   platform_ = name;
   return true;
+}
+
+void OffscreenContext::release() {
+  if (!display_) return;
+  auto d = static_cast<EGLDisplay>(display_);
+  eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  if (surface_) eglDestroySurface(d, static_cast<EGLSurface>(surface_));
+  eglDestroyContext(d, static_cast<EGLContext>(context_));
+  eglTerminate(d);
+  display_ = context_ = surface_ = nullptr;
 }
 
 OffscreenContext::OffscreenContext() {
@@ -112,12 +119,6 @@ OffscreenContext::OffscreenContext() {
                         " (Debian: libegl-mesa0 and libgl1-mesa-dri give one on any machine)");
 }
 
-OffscreenContext::~OffscreenContext() {
-  auto d = static_cast<EGLDisplay>(display_);
-  eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-  if (surface_) eglDestroySurface(d, static_cast<EGLSurface>(surface_));
-  eglDestroyContext(d, static_cast<EGLContext>(context_));
-  eglTerminate(d);
-}
+OffscreenContext::~OffscreenContext() { release(); }
 
 }  // namespace gridsph::view

@@ -29,6 +29,7 @@ class OffscreenContext {
   void* surface_ = nullptr;
   std::string platform_;
   bool try_display(void* display, const std::string& name, std::string& why);
+  void release();  // the context, its surface and the display, if held
 };
 
 }  // namespace gridsph::view

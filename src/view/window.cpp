@@ -118,11 +118,7 @@ void Window::framebuffer_size(int& w, int& h) const {
   glfwGetFramebufferSize(win_, &w, &h);
 }
 void Window::window_size(int& w, int& h) const {
-  if (!win_) {
-    w = width_;
-    h = height_;
-    return;
-  }
+  if (!win_) return framebuffer_size(w, h);  // headless: no window, so no HiDPI scale either
   glfwGetWindowSize(win_, &w, &h);
 }
 bool Window::close_requested() const { return win_ && glfwWindowShouldClose(win_); }
