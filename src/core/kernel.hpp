@@ -17,6 +17,8 @@ constexpr double kernel_norm_unit() {  // Cn * h^D
 
 template <int D, class T>
 struct CubicSpline {
+  static constexpr double support_factor = 2;  // support radius / h
+  static constexpr const char* name = "cubic";
   T inv_h;     // 1/h
   T cn;        // Cn = kernel_norm_unit<D>() / h^D
   T grad_cn;   // Cn / h^2, the factor of dW/dr / r

@@ -2,6 +2,8 @@
 // Physical and numerical constants of one run, in double, as derived from a case file.
 // Plain aggregate: copied by value to the GPU and converted once to each policy's arithmetic type
 // (see constants.hpp), so no kernel ever reads a double it does not need.
+#include "core/physics/scheme_kinds.hpp"
+
 namespace gridsph {
 
 struct PhysicsParams {
@@ -23,6 +25,23 @@ struct PhysicsParams {
   double courant = 0.2;      // dt = courant * min(dt_force, dt_viscous)
   double rho_min = 0;        // a fluid particle whose density leaves [rho_min, rho_max] is removed
   double rho_max = 1e300;    //   (as DualSPHysics' RhopOut) [kg/m^D]
+  // The scheme (case file [scheme], core/physics/scheme_kinds.hpp); the defaults are the paper's.
+  KernelKind kernel = KernelKind::cubic;
+  DensityKind density = DensityKind::summation;
+  DiffusionKind diffusion = DiffusionKind::none;
+  double diffusion_delta = 0.1;  // delta of the density-diffusion term
+  ViscosityKind viscosity = ViscosityKind::artificial;
+  double nu = 1e-6;              // kinematic viscosity of the laminar term [m^2/s]
+  IntegratorKind integrator = IntegratorKind::leapfrog;
+  int verlet_every = 40;         // Verlet: an Euler step every N steps
+  TimeStepKind time_step = TimeStepKind::monaghan;
+
+  // The paper's scheme exactly: what every backend runs with its tuned passes.
+  bool paper_scheme() const {
+    return kernel == KernelKind::cubic && density == DensityKind::summation && diffusion == DiffusionKind::none &&
+           viscosity == ViscosityKind::artificial && integrator == IntegratorKind::leapfrog &&
+           time_step == TimeStepKind::monaghan;
+  }
 };
 
 }  // namespace gridsph

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/physics/scheme_kinds.hpp"
+
 namespace gridsph {
 
 using Vec3d = std::array<double, 3>;
@@ -55,6 +57,21 @@ struct PhysicsSpec {
   double rho_max = 0;          //   0: the defaults (see case_reader.cpp)
 };
 
+// The [scheme] table: which kernel, density scheme, diffusion, viscosity, integrator and time-step
+// bound, after the preset was applied and the keys written explicitly overrode it.
+struct SchemeSpec {
+  std::string preset = "paper";  // paper | modern
+  KernelKind kernel = KernelKind::cubic;
+  DensityKind density = DensityKind::summation;
+  DiffusionKind diffusion = DiffusionKind::none;
+  double diffusion_delta = 0.1;
+  ViscosityKind viscosity = ViscosityKind::artificial;
+  double nu = 1e-6;  // [m^2/s]
+  IntegratorKind integrator = IntegratorKind::leapfrog;
+  int verlet_every = 40;
+  TimeStepKind time_step = TimeStepKind::monaghan;
+};
+
 struct TimeSpec {
   double t_end = 1.0;
   double courant = 0.2;
@@ -83,6 +100,7 @@ struct CaseConfig {
   std::optional<TankSpec> tank;
   std::vector<Box> walls;      // extra boundary blocks, filled with boundary particles
   PhysicsSpec physics;
+  SchemeSpec scheme;
   TimeSpec time;
   RunSpec run;
   GaugeSpec gauges;

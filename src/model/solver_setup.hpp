@@ -13,7 +13,7 @@ struct SolverSetup {
   int dim = 2;
   PhysicsParams physics;
   double grid_origin[3] = {0, 0, 0};  // lower corner of the domain, absolute [m]
-  double cell_size = 0;               // 2h (1 + kCellMargin) [m]
+  double cell_size = 0;               // the kernel's support (2h or 3h) (1 + kCellMargin) [m]
   int ncell[3] = {1, 1, 1};           // cells per axis held by this process (the whole domain: one process)
   int cell_lo[3] = {0, 0, 0};         // global index of its first cell per axis (0: one process)
   // The cells this process owns, lo .. hi inclusive per axis (global indices); the rest of its
@@ -22,6 +22,9 @@ struct SolverSetup {
   std::vector<double> fluid_pos;      // dim values per fluid particle [m]
   std::vector<double> fluid_vel;      // dim values per fluid particle [m/s]; empty: at rest
   std::vector<double> boundary_pos;   // dim values per boundary particle [m]
+  // Initial density per fluid particle (continuity density: the hydrostatic column) [kg/m^D];
+  // empty: rho0 (a summation density is computed from positions anyway).
+  std::vector<double> fluid_rho;
   int threads = 0;                    // OpenMP threads; 0: the runtime default
   int device = -1;                    // CUDA: the device of this process (a rank's local rank); -1: the current
   // Decomposed runs: each process's particles carry their global ids; fluid ids are below

@@ -1,0 +1,22 @@
+#pragma once
+// The physics axis' run-time choices (the case file's [scheme] table, docs/physics.md): one enum
+// per component and the names the case file uses. The kernels' list is core/physics/kernel_list.hpp.
+#include "core/physics/kernel_list.hpp"
+
+namespace gridsph {
+
+// How the density is found: the paper's summation (6), or integrated from the continuity
+// equation drho_i/dt = sum_j m v_ij . grad_i W_ij (then a state variable, sorted and saved).
+enum class DensityKind : int { summation, continuity };
+// A density-diffusion term added to the continuity equation (continuity only):
+// none; Molteni & Colagrossi (2009); Fourtakas et al. (2019), whose hydrostatic part is removed.
+enum class DiffusionKind : int { none, molteni, fourtakas };
+// Monaghan's artificial viscosity (8)-(13), or the laminar viscosity of Morris et al. (1997).
+enum class ViscosityKind : int { artificial, laminar };
+// The paper's kick-drift-kick leapfrog (Fig. 1), the symplectic position-Verlet predictor-
+// corrector of DualSPHysics (two force passes per step), or Verlet with an Euler step every N.
+enum class IntegratorKind : int { leapfrog, symplectic, verlet };
+// The time-step bound: Monaghan (1992), as the paper; or DualSPHysics' force and viscous bounds.
+enum class TimeStepKind : int { monaghan, dualsphysics };
+
+}  // namespace gridsph
