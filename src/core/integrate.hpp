@@ -30,3 +30,50 @@ GRIDSPH_HD void kick_drift(int i, const FluidView<P, D>& f, double dt, const Gri
 }
 
 }  // namespace gridsph
+
+namespace gridsph {
+
+// The symplectic scheme of DualSPHysics (position Verlet as a predictor-corrector, two force
+// evaluations per step), per particle. v_n and rho_n hold the step's start values.
+//   predictor:  v^(n+1/2) = v^n + dt/2 a^n,  rho^(n+1/2) = rho^n + dt/2 drho^n,  x^(n+1/2) = x^n + dt/2 v^n
+//   corrector:  v^(n+1) = v^n + dt a^(n+1/2),  x^(n+1) = x^(n+1/2) + dt/2 v^(n+1),
+//               rho^(n+1) = rho^n (2 - eps) / (2 + eps),  eps = -(drho^(n+1/2) / rho^(n+1/2)) dt
+// (continuity density only; a summation density follows the positions).
+template <class P, int D>
+GRIDSPH_HD void symplectic_predict(int i, const FluidView<P, D>& f, typename P::Vel* const* v_n,
+                                   typename P::Real* rho_n, const typename P::Real* drho, double dt,
+                                   const GridFrame<D>& g) {
+  using Vel = typename P::Vel;
+  using Real = typename P::Real;
+  Vec<D, Vel> v0;
+  for (int d = 0; d < D; ++d) {
+    v0[d] = v_n[d][i] = f.v[d][i];
+    f.v[d][i] = v0[d] + Vel(0.5 * dt) * Vel(f.a[d][i]);
+  }
+  if (drho) {
+    rho_n[i] = f.rho[i];
+    f.rho[i] = f.rho[i] + Real(0.5 * dt) * drho[i];
+  }
+  auto pos = P::template load<D>(f.x, f.cell, i);
+  P::advance(pos, v0, 0.5 * dt, g);
+  P::template store<D>(f.x, f.cell, i, pos);
+}
+
+template <class P, int D>
+GRIDSPH_HD void symplectic_correct(int i, const FluidView<P, D>& f, typename P::Vel* const* v_n,
+                                   const typename P::Real* rho_n, const typename P::Real* drho, double dt,
+                                   const GridFrame<D>& g) {
+  using Vel = typename P::Vel;
+  using Real = typename P::Real;
+  Vec<D, Vel> v1;
+  for (int d = 0; d < D; ++d) f.v[d][i] = v1[d] = v_n[d][i] + Vel(dt) * Vel(f.a[d][i]);
+  if (drho) {
+    const Real eps = -(drho[i] / f.rho[i]) * Real(dt);
+    f.rho[i] = rho_n[i] * (Real(2) - eps) / (Real(2) + eps);
+  }
+  auto pos = P::template load<D>(f.x, f.cell, i);
+  P::advance(pos, v1, 0.5 * dt, g);
+  P::template store<D>(f.x, f.cell, i, pos);
+}
+
+}  // namespace gridsph

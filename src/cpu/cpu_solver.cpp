@@ -14,6 +14,8 @@
 #include "cpu/cell_sort.hpp"
 #include "core/policy_list.hpp"
 #include "cpu/half_stencil.hpp"
+#include "cpu/scheme_half.hpp"
+#include "core/physics/kernel_list.hpp"
 #include "model/precision_names.hpp"
 #include "particles/host_packing.hpp"
 #include "particles/solver_base.hpp"
@@ -25,12 +27,22 @@ template <class P, int D>
 class CpuSolver final : public SolverBase<P, D> {
   using Base = SolverBase<P, D>;
   using Real = typename P::Real;
+  using Vel = typename P::Vel;
   using Base::g_, Base::k_, Base::hp_, Base::bstart_, Base::ncells_;
 
  public:
-  explicit CpuSolver(const SolverSetup& s) : Base(s, std::make_unique<HostPhaseClock>()) {
+  explicit CpuSolver(const SolverSetup& s)
+      : Base(s, std::make_unique<HostPhaseClock>()),
+        paper_(s.physics.paper_scheme()),
+        phys_(s.physics),
+        st_(SchemeTerms<Real, D>::make(s.physics)) {
     threads_ = s.threads > 0 ? s.threads : omp_get_max_threads();
     part_.set_threads(threads_);
+    if (!paper_ && this->decomposed())
+      throw std::invalid_argument("a scheme other than the paper's runs in one process only for now "
+                                  "(decomposed runs: [scheme] preset = \"paper\")");
+    if (!paper_ && phys_.integrator == IntegratorKind::verlet)
+      throw std::invalid_argument("scheme.integrator = \"verlet\" is not built yet: use leapfrog or symplectic");
   }
 
   std::string backend() const override { return "cpu"; }
@@ -57,6 +69,16 @@ class CpuSolver final : public SolverBase<P, D> {
     resize_fields(shadow_, size_t(n), kPermuted);
     rho_prev_.resize(size_t(n));
     Real* const rho_prev = rho_prev_.data();
+    // A continuity density is state: it moves with its particle (into the shadow copy's rho). In
+    // the middle of a symplectic step the step's start values move too.
+    const bool carry_rho = continuity();
+    if (carry_rho) shadow_.rho.resize(size_t(n));
+    Real* const rho_to = carry_rho ? shadow_.rho.data() : nullptr;
+    const bool carry_start = mid_step_;
+    if (carry_start) {
+      rho_n_tmp_.resize(size_t(n));
+      for (int d = 0; d < D; ++d) v_n_tmp_[d].resize(size_t(n));
+    }
     const int32_t* const perm = perm_.data();
     const auto dst = shadow_.view();
     // A share's bins hold exactly its particles: each thread orders its bins, then gathers them.
@@ -70,10 +92,21 @@ class CpuSolver final : public SolverBase<P, D> {
               if constexpr (decltype(tag)::flags & kPermuted) to[k] = from[i];
             },
             dst, f);
-        f.rho[k] = rho_prev[k] = Real(0);  // not carried: the density sums accumulate from zero
+        if (carry_rho) rho_to[k] = f.rho[i];
+        else f.rho[k] = Real(0);  // not carried: the density sums accumulate from zero
+        rho_prev[k] = Real(0);
+        if (carry_start) {
+          rho_n_tmp_[size_t(k)] = rho_n_[size_t(i)];
+          for (int d = 0; d < D; ++d) v_n_tmp_[d][size_t(k)] = v_n_[d][size_t(i)];
+        }
       }
     });
     hp_.f.swap_fields(shadow_, kPermuted);
+    if (carry_rho) hp_.f.rho.swap(shadow_.rho);
+    if (carry_start) {
+      rho_n_.swap(rho_n_tmp_);
+      for (int d = 0; d < D; ++d) v_n_[d].swap(v_n_tmp_[d]);
+    }
     if (n < f.n) resize_fields(hp_.f, size_t(n));  // the removed particles' slots
     if (this->exchange_) {  // where each particle went, for the exchange's selections (remap)
       inv_perm_.assign(size_t(f.n), -1);
@@ -87,6 +120,7 @@ class CpuSolver final : public SolverBase<P, D> {
   // v_i, which the density pass does not read). The force accumulators are zeroed there for the
   // force sums that follow.
   void density(double dt_prev) override {
+    if (!paper_) return scheme_density(dt_prev);
     const auto f = hp_.fluid_view();
     const auto b = hp_.boundary_view();
     const int n = f.n;
@@ -129,6 +163,7 @@ class CpuSolver final : public SolverBase<P, D> {
   // The symmetric sums into a + a_prev_ (acceleration) and dtc + mu_prev_ (largest |mu_ij|), then
   // gravity and the time-step bound per particle.
   ForceSummary forces() override {
+    if (!paper_) return scheme_forces();
     const auto f = hp_.fluid_view();
     const auto b = hp_.boundary_view();
     const Real* const pr = pr_.data();
@@ -180,11 +215,143 @@ class CpuSolver final : public SolverBase<P, D> {
   }
 
   void integrate(double dt) override {
+    if (!paper_) return scheme_integrate(dt);
     const auto f = hp_.fluid_view();
     const GridFrame<D> g = g_;
     for_each_particle([&](int i) {
       if (!f.ghost[i]) kick_drift<P, D>(i, f, dt, g);  // ghosts are dropped before the next step
     });
+  }
+
+  // ---- the configurable scheme ([scheme], core/physics/scheme_terms.hpp) ---------------------
+  bool continuity() const { return phys_.density == DensityKind::continuity; }
+
+  // The density of the step's positions (summation with the scheme's kernel; a continuity
+  // density is already there), the EOS, and leapfrog's first half kick; the accumulators of the
+  // pair sweep zeroed.
+  void scheme_density(double dt_prev) {
+    const auto f = hp_.fluid_view();
+    const auto b = hp_.boundary_view();
+    const int n = f.n;
+    for (auto* v : {&pr_, &c_, &mu_prev_, &drho_, &drho_prev_}) v->resize(size_t(n));
+    for (int d = 0; d < D; ++d) a_prev_[d].resize(size_t(n));
+    const double half_dt = phys_.integrator == IntegratorKind::leapfrog && dt_prev > 0 ? 0.5 * dt_prev : 0.0;
+    const int32_t* const ws = wall_start();
+    with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+      const Real w0 = kern.w(Real(0));
+      const cpu::Split<Real> rho_sum{f.rho, rho_prev_.data()};
+      auto sums = [&](int t) {
+        if (continuity()) return;
+        cpu::for_share_layers<D>(g_, fstart_.data(), ws, part_, t, [&](int i, const auto& rows) {
+          cpu::density_half_with<P, D>(i, rows, f, rho_sum, b, g_, kern);
+        });
+      };
+      auto finish = [&](int t) {
+        for (int i = part_.first(t); i < part_.first(t + 1); ++i) {
+          const Real rho = continuity() ? f.rho[i] : st_.mass * (w0 + (f.rho[i] + rho_prev_[size_t(i)]));
+          const Real p = st_.eos.pressure(rho);
+          f.rho[i] = rho;
+          f.p[i] = p;
+          pr_[size_t(i)] = pressure_term(rho, p);
+          c_[size_t(i)] = st_.eos.sound_speed(rho);
+          if (half_dt > 0) kick<P, D>(i, f, half_dt);
+          for (int d = 0; d < D; ++d) f.a[d][i] = a_prev_[d][size_t(i)] = Real(0);
+          f.dtc[i] = mu_prev_[size_t(i)] = drho_[size_t(i)] = drho_prev_[size_t(i)] = Real(0);
+        }
+      };
+      cpu::for_each_share(part_, sums, finish);
+    });
+  }
+
+  // One pair sweep (scheme_half.hpp) into a, drho/dt and max |mu|, then gravity and the
+  // time-step bound per particle.
+  ForceSummary scheme_forces() {
+    const auto f = hp_.fluid_view();
+    const auto b = hp_.boundary_view();
+    cpu::SchemeSums<Real, D> sums_out;
+    for (int d = 0; d < D; ++d) sums_out.acc[d] = {f.a[d], a_prev_[d].data()};
+    sums_out.drho = {drho_.data(), drho_prev_.data()};
+    sums_out.mu = {f.dtc, mu_prev_.data()};
+    std::vector<double> dt_share(size_t(threads_), 1e300);
+    std::vector<int> bad_share(size_t(threads_), 0);
+    const int32_t* const ws = wall_start();
+    with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+      auto sums = [&](int t) {
+        cpu::for_share_layers<D>(g_, fstart_.data(), ws, part_, t, [&](int i, const auto& rows) {
+          cpu::scheme_half<P, decltype(kern), D>(i, rows, f, pr_.data(), c_.data(), sums_out, b, g_, kern, st_);
+        });
+      };
+      auto finish = [&](int t) {
+        double dt_min = 1e300;
+        int bad = 0;
+        for (int i = part_.first(t); i < part_.first(t + 1); ++i) {
+          Vec<D, Real> acc;
+          for (int d = 0; d < D; ++d) acc[d] = f.a[d][i] + a_prev_[d][size_t(i)];
+          const Real bound = scheme_finish<Real, D>(st_, acc, c_[size_t(i)], gmax(f.dtc[i], mu_prev_[size_t(i)]));
+          drho_[size_t(i)] += drho_prev_[size_t(i)];
+          bool ok = std::isfinite(double(bound)) && std::isfinite(double(f.rho[i])) &&
+                    std::isfinite(double(drho_[size_t(i)]));
+          for (int d = 0; d < D; ++d) {
+            f.a[d][i] = acc[d];
+            ok = ok && std::isfinite(double(acc[d]));
+          }
+          f.dtc[i] = bound;
+          dt_min = std::min(dt_min, double(bound));
+          bad += ok ? 0 : 1;
+        }
+        dt_share[size_t(t)] = dt_min;
+        bad_share[size_t(t)] = bad;
+      };
+      cpu::for_each_share(part_, sums, finish);
+    });
+    ForceSummary out{1e300, 0};
+    for (int t = 0; t < threads_; ++t) {
+      out.dt_min = std::min(out.dt_min, dt_share[size_t(t)]);
+      out.non_finite += bad_share[size_t(t)];
+    }
+    return out;
+  }
+
+  // Leapfrog: the second half kick, the drift and (continuity) rho += dt drho/dt. Symplectic:
+  // the predictor, a neighbour search and pair sweep at the half step, the corrector
+  // (core/integrate.hpp). The search is redone because the cell table must hold every pair
+  // within the support at the half-step positions (DualSPHysics keeps the step's cells instead).
+  void scheme_integrate(double dt) {
+    const GridFrame<D> g = g_;
+    const Real* const drho = continuity() ? drho_.data() : nullptr;
+    if (phys_.integrator == IntegratorKind::leapfrog) {
+      const auto f = hp_.fluid_view();
+      for_each_particle([&](int i) {
+        kick_drift<P, D>(i, f, dt, g);
+        if (drho) f.rho[i] = f.rho[i] + Real(dt) * drho[i];
+      });
+      return;
+    }
+    {
+      const auto f = hp_.fluid_view();
+      rho_n_.resize(size_t(f.n));
+      for (int d = 0; d < D; ++d) v_n_[d].resize(size_t(f.n));
+      Vel* vn[D];
+      for (int d = 0; d < D; ++d) vn[d] = v_n_[d].data();
+      Real* const rn = rho_n_.data();
+      for_each_particle([&](int i) { symplectic_predict<P, D>(i, f, vn, rn, drho, dt, g); });
+    }
+    this->clock_->mark(Phase::integrate);
+    mid_step_ = true;
+    sort();
+    mid_step_ = false;
+    this->clock_->mark(Phase::search);
+    scheme_density(0.0);
+    this->clock_->mark(Phase::density);
+    const ForceSummary r = scheme_forces();
+    this->clock_->mark(Phase::forces);
+    if (r.non_finite) this->report_non_finite();
+    const auto f = hp_.fluid_view();
+    Vel* vn[D];
+    for (int d = 0; d < D; ++d) vn[d] = v_n_[d].data();
+    const Real* const rn = rho_n_.data();
+    const Real* const dr = continuity() ? drho_.data() : nullptr;
+    for_each_particle([&](int i) { symplectic_correct<P, D>(i, f, vn, rn, dr, dt, g); });
   }
 
   // body(i) for every fluid particle, each thread over its share (the same particles in every
@@ -289,6 +456,14 @@ class CpuSolver final : public SolverBase<P, D> {
   // The from-previous-layer accumulators of the symmetric sums (half_stencil.hpp); the own-layer
   // ones are rho, a and dtc themselves.
   std::vector<Real> rho_prev_, mu_prev_, a_prev_[D];
+  // The configurable scheme (all unused by the paper's).
+  bool paper_;
+  PhysicsParams phys_;
+  SchemeTerms<Real, D> st_;
+  std::vector<Real> drho_, drho_prev_;  // drho/dt (own layer; from the previous layer)
+  bool mid_step_ = false;               // between a symplectic predictor and corrector
+  std::vector<Real> rho_n_, rho_n_tmp_;  // a symplectic step's start density (and its reorder copy)
+  std::vector<Vel> v_n_[D], v_n_tmp_[D];  // and start velocity
 };
 
 template <class P>

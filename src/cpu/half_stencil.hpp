@@ -137,14 +137,15 @@ struct Split {
 
 // Density sums, eq. (6) without the mass and the self term: afterwards own[i] + from_prev[i] is
 // sum_{j != i} W(r_ij) over fluid and boundary neighbours. Both must be zero on entry.
-template <class P, int D>
-inline void density_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
-                         Split<typename P::Real> sum, const BoundaryView<P, D>& b,
-                         const GridFrame<D>& g, const Constants<typename P::Real, D>& k) {
+// K: the kernel (the paper's cubic spline, or any of core/physics/kernel_list.hpp).
+template <class P, int D, class K>
+inline void density_half_with(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
+                              Split<typename P::Real> sum, const BoundaryView<P, D>& b,
+                              const GridFrame<D>& g, const K& kernel) {
   using Real = typename P::Real;
   constexpr int W = P::cpu_lanes;
   const auto pi = P::template load<D>(f.x, f.cell, i);
-  const auto kern = k.kernel;
+  const K kern = kernel;
   const Real far = Real(4) * kern.support2;
   Real mine[W] = {};
   Real lane_r2[W];  // per lane: r^2 of its candidate (for_row_chunks_near's first pass)
@@ -174,6 +175,14 @@ inline void density_half(int i, const CellRows<D>& rows, const FluidView<P, D>& 
           mine[l] += kern.w(r2);
         });
   sum.own[i] += lane_sum<W>(mine);
+}
+
+// The paper's: with the run's cubic spline.
+template <class P, int D>
+inline void density_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
+                         Split<typename P::Real> sum, const BoundaryView<P, D>& b,
+                         const GridFrame<D>& g, const Constants<typename P::Real, D>& k) {
+  density_half_with<P, D>(i, rows, f, sum, b, g, k.kernel);
 }
 
 // Force sums, eq. (7) with (8)-(13) and the wall terms, without gravity: afterwards

@@ -80,7 +80,7 @@ struct HostParticles {
         fv.v[d][i] = s.fluid_vel.empty() ? Vel(0) : Vel(s.fluid_vel[i * D + d]);
         fv.a[d][i] = Real(0);
       }
-      fv.rho[i] = Real(s.physics.rho0);
+      fv.rho[i] = s.fluid_rho.empty() ? Real(s.physics.rho0) : Real(s.fluid_rho[i]);  // continuity: hydrostatic
       fv.p[i] = Real(0);
       fv.dtc[i] = Real(0);
       fv.lin[i] = 0;

@@ -42,15 +42,19 @@ struct WendlandC2 {
     const T q = gsqrt(r2) * inv_h;
     const T s = gmax(T(1) - T(0.5) * q, T(0));
     const T s2 = s * s;
-    if constexpr (D == 1) return cn * s2 * s * (T(1) + T(1.5) * q);
-    else return cn * s2 * s2 * (T(1) + T(2) * q);
+    T v;
+    if constexpr (D == 1) v = cn * s2 * s * (T(1) + T(1.5) * q);
+    else v = cn * s2 * s2 * (T(1) + T(2) * q);
+    return r2 < support2 ? v : T(0);  // exactly 0 outside (the root may round q below 2 there)
   }
   // dW/dq = -5 a q s^3 (2D, 3D), -3 a q s^2 (1D); F = (dW/dq) / (h^2 q).
   GRIDSPH_HD T grad_factor(T r2) const {
     const T q = gsqrt(r2) * inv_h;
     const T s = gmax(T(1) - T(0.5) * q, T(0));
-    if constexpr (D == 1) return T(-3) * grad_cn * s * s;
-    else return T(-5) * grad_cn * s * s * s;
+    T v;
+    if constexpr (D == 1) v = T(-3) * grad_cn * s * s;
+    else v = T(-5) * grad_cn * s * s * s;
+    return r2 < support2 ? v : T(0);
   }
 };
 
@@ -76,16 +80,20 @@ struct WendlandC4 {
     const T q = gsqrt(r2) * inv_h;
     const T s = gmax(T(1) - T(0.5) * q, T(0));
     const T s2 = s * s;
-    if constexpr (D == 1) return cn * s2 * s2 * s * (T(1) + T(2.5) * q + T(2) * q * q);
-    else return cn * s2 * s2 * s2 * (T(1) + T(3) * q + T(35.0 / 12.0) * q * q);
+    T v;
+    if constexpr (D == 1) v = cn * s2 * s2 * s * (T(1) + T(2.5) * q + T(2) * q * q);
+    else v = cn * s2 * s2 * s2 * (T(1) + T(3) * q + T(35.0 / 12.0) * q * q);
+    return r2 < support2 ? v : T(0);
   }
   // dW/dq = -(14/3) a q s^5 (1 + 2.5 q) (2D, 3D), -3.5 a q s^4 (1 + 2 q) (1D).
   GRIDSPH_HD T grad_factor(T r2) const {
     const T q = gsqrt(r2) * inv_h;
     const T s = gmax(T(1) - T(0.5) * q, T(0));
     const T s2 = s * s;
-    if constexpr (D == 1) return T(-3.5) * grad_cn * s2 * s2 * (T(1) + T(2) * q);
-    else return T(-14.0 / 3.0) * grad_cn * s2 * s2 * s * (T(1) + T(2.5) * q);
+    T v;
+    if constexpr (D == 1) v = T(-3.5) * grad_cn * s2 * s2 * (T(1) + T(2) * q);
+    else v = T(-14.0 / 3.0) * grad_cn * s2 * s2 * s * (T(1) + T(2.5) * q);
+    return r2 < support2 ? v : T(0);
   }
 };
 

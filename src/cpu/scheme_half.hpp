@@ -1,0 +1,96 @@
+#pragma once
+// The configurable scheme's pair pass on the CPU (core/physics/scheme_terms.hpp): momentum,
+// viscosity, continuity and density diffusion of every pair in one symmetric sweep, through the
+// same half-stencil driver and SIMD row chunks as the paper's passes (half_stencil.hpp: every
+// fluid-fluid pair once, its share added to both particles into the own / from-previous-layer
+// accumulators, so the sums are bit-identical for any thread count). K is the kernel type: a
+// template argument, so that the lanes' arithmetic is straight-line code.
+#include "core/physics/scheme_terms.hpp"
+#include "cpu/half_stencil.hpp"
+
+namespace gridsph::cpu {
+
+// The accumulators of one sweep (all zero on entry): acceleration, drho/dt and max |mu|.
+template <class Real, int D>
+struct SchemeSums {
+  Split<Real> acc[D];
+  Split<Real> drho;
+  Split<Real> mu;
+};
+
+// What the sweep reads per fluid particle besides the view: p / rho^2 and the sound speed.
+template <class P, class K, int D>
+inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f, const typename P::Real* pr,
+                        const typename P::Real* c, const SchemeSums<typename P::Real, D>& out,
+                        const BoundaryView<P, D>& b, const GridFrame<D>& g, const K& kern_ref,
+                        const SchemeTerms<typename P::Real, D>& kref) {
+  using Real = typename P::Real;
+  constexpr int W = P::cpu_lanes;
+  const SchemeTerms<Real, D> k = kref;  // local copies: loop invariants to the vectoriser
+  const K kern = kern_ref;
+  const auto pos_i = P::template load<D>(f.x, f.cell, i);
+  Vec<D, typename P::Vel> v_i;
+  for (int d = 0; d < D; ++d) v_i[d] = f.v[d][i];
+  const Real rho_i = f.rho[i], pr_i = pr[i], c_i = c[i];
+  const Real far = Real(4) * kern.support2;
+  Real mine[D][W] = {};
+  Real mine_rho[W] = {};
+  Real mine_mu[W] = {};
+  const Real fluid_reach2 = kern.support2, wall_reach2 = gmax(kern.support2, k.wall.r0sq);
+  auto near = [&](const auto& x, const auto& cell, int j, Real reach2) {
+    const auto rij = P::pair_vector(pos_i, P::template load<D>(x, cell, j), g);
+    return dot(rij, rij) < reach2;
+  };
+  auto fluid = [&](int jb, int je, bool next_layer) {
+    Real* acc_j[D];
+    for (int d = 0; d < D; ++d) acc_j[d] = out.acc[d].target(next_layer);
+    Real* const rho_j_out = out.drho.target(next_layer);
+    Real* const mu_j_out = out.mu.target(next_layer);
+    for_row_chunks_near<W>(jb, je, f.n, [&](int, int j) { return near(f.x, f.cell, j, fluid_reach2); },
+                           [&](int l, int j, bool valid) {
+      const auto rij = P::pair_vector(pos_i, P::template load<D>(f.x, f.cell, j), g);
+      const Real r2 = valid ? dot(rij, rij) : far;
+      Real vij[D];
+      Real vr = Real(0), x = Real(0);
+      for (int d = 0; d < D; ++d) {
+        vij[d] = Real(v_i[d] - f.v[d][j]);
+        vr += vij[d] * rij[d];
+        x += k.hyd[d] * rij[d];
+      }
+      const Real F = kern.grad_factor(r2);
+      const auto t = scheme_fluid_pair<Real, D>(k, F, r2, vr, x, rho_i, pr_i, c_i, f.rho[j], pr[j], c[j]);
+      for (int d = 0; d < D; ++d) mine[d][l] += t.s * rij[d] + t.lam * vij[d];
+      mine_rho[l] += t.drho + t.diff_i;
+      mine_mu[l] = gmax(mine_mu[l], t.abs_mu);
+      if (valid) {  // Newton's third law: r_ji = -r_ij, v_ji = -v_ij
+        for (int d = 0; d < D; ++d) acc_j[d][j] -= t.s * rij[d] + t.lam * vij[d];
+        rho_j_out[j] += t.drho + t.diff_j;
+        mu_j_out[j] = gmax(mu_j_out[j], t.abs_mu);
+      }
+    });
+  };
+  fluid(i + 1, rows.own_end, false);
+  for (int r = 0; r < rows.rest.count; ++r) fluid(rows.rest.begin[r], rows.rest.end[r], rows.rest.next_layer[r]);
+  for (int r = 0; r < rows.wall.count; ++r)
+    for_row_chunks_near<W>(rows.wall.begin[r], rows.wall.end[r], b.n,
+                           [&](int, int j) { return near(b.x, b.cell, j, wall_reach2); },
+                           [&](int l, int j, bool valid) {
+      const auto rij = P::pair_vector(pos_i, P::template load<D>(b.x, b.cell, j), g);
+      const Real r2 = valid ? dot(rij, rij) : far;
+      Real vr = Real(0), gr = Real(0);
+      for (int d = 0; d < D; ++d) {
+        vr += Real(v_i[d]) * rij[d];
+        gr += k.gravity[d] * rij[d];
+      }
+      const Real F = kern.grad_factor(r2);
+      const auto t = scheme_wall_pair<Real, D>(k, F, r2, vr, gr, rho_i, pr_i, c_i);
+      for (int d = 0; d < D; ++d) mine[d][l] += t.s * rij[d] + t.lam * Real(v_i[d]);
+      mine_rho[l] += t.drho;
+      mine_mu[l] = gmax(mine_mu[l], t.abs_mu);
+    });
+  for (int d = 0; d < D; ++d) out.acc[d].own[i] += lane_sum<W>(mine[d]);
+  out.drho.own[i] += lane_sum<W>(mine_rho);
+  out.mu.own[i] = gmax(out.mu.own[i], lane_max<W>(mine_mu));
+}
+
+}  // namespace gridsph::cpu
