@@ -5,6 +5,8 @@
 
 #include <unistd.h>
 
+#include "core/physics/kernel_list.hpp"
+
 namespace gridsph {
 
 double lattice_count(double lo, int first, double hi, double dx) {
@@ -22,8 +24,9 @@ double lattice_count(double lo, double hi, double dx) { return lattice_count(lo,
 
 int tank_layers(const CaseConfig& c) {
   if (c.tank && c.tank->layers > 0) return c.tank->layers;
-  // h/dx = h_factor; a relative hair keeps 2*1.5 = 3 from becoming 4 through rounding.
-  return int(std::ceil(2.0 * c.h_factor * (1 - 1e-12)));
+  // support/dx = support_factor * h_factor (the kernel's support: 2h or 3h); a relative hair
+  // keeps 2*1.5 = 3 from becoming 4 through rounding.
+  return int(std::ceil(kernel_support_factor(c.scheme.kernel) * c.h_factor * (1 - 1e-12)));
 }
 
 namespace {

@@ -14,8 +14,9 @@ double lattice_count(double lo, double hi, double dx);
 // The same for i = first, first + 1, ... (the tank's lattice starts L layers below its inner box).
 double lattice_count(double lo, int first, double hi, double dx);
 
-// Boundary layers of a tank: its `layers`, or ceil(2h/dx) when 0 (enough to fill the kernel
-// support of a fluid particle at the wall).
+// Boundary layers of a tank: its `layers`, or ceil(support/dx) when 0, the support being the
+// scheme's kernel's (2h, or 3h for the quintic): enough to fill the kernel support of a fluid
+// particle at the wall.
 int tank_layers(const CaseConfig& c);
 
 // Particles the case will have, from box volumes / dx^dim, before any is generated (fluid

@@ -8,6 +8,7 @@
 
 #include "case/input_error.hpp"
 #include "core/grid_frame.hpp"
+#include "core/physics/kernel_list.hpp"
 
 namespace gridsph {
 
@@ -56,7 +57,8 @@ void check_mode_represents_case(const CaseConfig& c, const std::string& mode) {
 }
 
 double search_cell_count(const CaseConfig& c, double* per_axis) {
-  const double cell = 2.0 * c.h_factor * c.dx * (1 + kCellMargin);
+  // The kernel's support (2h or 3h) with the margin, as build_setup sizes the cells.
+  const double cell = kernel_support_factor(c.scheme.kernel) * c.h_factor * c.dx * (1 + kCellMargin);
   double total = 1;
   for (int d = 0; d < c.dim; ++d) {
     const double n = std::max(1.0, std::ceil((c.domain.max[d] - c.domain.min[d]) / cell));

@@ -16,6 +16,7 @@
 #include "case/case_limits.hpp"
 #include "case/case_overrides.hpp"
 #include "case/case_schema.hpp"
+#include "case/scheme_keys.hpp"
 #include "case/toml_context.hpp"
 #include "model/precision_names.hpp"
 
@@ -163,9 +164,11 @@ void read_physics(const View& s, CaseConfig& c) {
   s.non_negative("h_max", p.h_max);
   p.gamma = s.number("gamma", p.gamma);
   s.check(p.gamma >= 1, "gamma", "must be >= 1");
-  p.alpha = s.number("alpha", p.alpha);
+  // Their defaults are the scheme preset's (modern: DualSPHysics' 0.01 and 0).
+  const SchemePhysicsDefaults def = scheme_physics_defaults(c.scheme.preset);
+  p.alpha = s.number("alpha", def.alpha);
   s.non_negative("alpha", p.alpha);
-  p.beta = s.number("beta", p.beta);
+  p.beta = s.number("beta", def.beta);
   s.non_negative("beta", p.beta);
   p.phi_factor = s.number("phi_factor", p.phi_factor);
   s.positive("phi_factor", p.phi_factor);
@@ -202,11 +205,15 @@ void read_time(const View& s, TimeSpec& t) {
   s.non_negative("checkpoint_interval", t.checkpoint_interval);
 }
 
-void read_run(const View& s, RunSpec& r) {
+void read_run(const View& s, const SchemeSpec& scheme, RunSpec& r) {
   r.precision = s.string("precision", r.precision);
   s.check(is_precision_name(r.precision), "precision", "must be " + precision_names_text(true));
   r.backend = s.string("backend", r.backend);
   s.check(r.backend == "cpu" || r.backend == "cuda", "backend", "must be \"cpu\" or \"cuda\"");
+  s.check(r.backend != "cuda" || is_paper_scheme(scheme), "backend",
+          "the CUDA backend runs only the paper scheme for now (scheme.preset = " + toml_quote(scheme.preset) +
+              " with its keys is not the paper's cubic, summation, no diffusion, artificial viscosity, leapfrog, "
+              "monaghan); use run.backend = \"cpu\" or scheme.preset = \"paper\"");
   r.threads = s.integer("threads", r.threads);
   s.check(r.threads >= 0 && r.threads <= 4096, "threads", "must be in [0, 4096] (0: all cores)");
   r.max_lost_fraction = s.number("max_lost_fraction", r.max_lost_fraction);
@@ -286,7 +293,7 @@ void check_geometry(const TomlContext& ctx, const toml::table& root, const CaseC
   // The search grid: 32-bit cell indices (the lost bin ncells included).
   if (cells > double(std::numeric_limits<int32_t>::max() - 2)) {
     View d(ctx, section(root, "domain"), "domain");
-    d.fail("max", fmt::format("the domain needs {:.3g} search cells of 2h (at most 2^31 - 2): use a smaller "
+    d.fail("max", fmt::format("the domain needs {:.3g} search cells of the kernel's support (at most 2^31 - 2): use a smaller "
                               "domain or a larger dx", cells));
   }
 
@@ -322,15 +329,16 @@ CaseConfig validate(const toml::table& root, const TomlContext& ctx) {
     TankSpec t;
     t.inner = read_box(tank, c.dim);
     t.layers = tank.integer("layers", t.layers);
-    tank.check(t.layers >= 0, "layers", "must be >= 0 (0: ceil(2h/dx))");
+    tank.check(t.layers >= 0, "layers", "must be >= 0 (0: ceil(support/dx), the kernel's support: 2h or 3h)");
     t.open_top = tank.boolean("open_top", t.open_top);
     c.tank = t;
   }
   for (const View& w : sections(ctx, root, "wall")) c.walls.push_back(read_box(w, c.dim));
 
+  c.scheme = read_scheme(section(root, "scheme"), ctx);  // before [physics]: the preset sets defaults there
   read_physics(View(ctx, section(root, "physics"), "physics"), c);
   read_time(View(ctx, section(root, "time"), "time"), c.time);
-  read_run(View(ctx, section(root, "run"), "run"), c.run);
+  read_run(View(ctx, section(root, "run"), "run"), c.scheme, c.run);
   read_gauges(ctx, root, c);
   check_geometry(ctx, root, c);
   check_mode_represents_case(c, c.run.precision);

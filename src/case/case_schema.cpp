@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "case/scheme_keys.hpp"
+
 namespace gridsph {
 
 const std::vector<SchemaSection>& case_schema() {
@@ -15,6 +17,7 @@ const std::vector<SchemaSection>& case_schema() {
       {"physics", false, {"rho0", "gravity", "c0_factor", "c0", "h_max", "gamma", "alpha", "beta",
                           "phi_factor", "clamp_negative_pressure", "wall_viscosity", "wall_D", "wall_r0_factor",
                           "rho_min", "rho_max"}},
+      {"scheme", false, scheme_key_table().schema_keys()},  // from its descriptor (case/scheme_keys.cpp)
       {"time", false, {"t_end", "courant", "dt", "output_interval", "frame_every", "checkpoint_interval"}},
       {"run", false, {"precision", "backend", "threads", "max_lost_fraction"}},
       {"gauges", false, {"a", "front_min_neighbours", "column_band", "column_wall_x", "probe"}},

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "case/case_reader.hpp"
+#include "case/scheme_keys.hpp"
 #include "case/toml_context.hpp"
 
 namespace gridsph {
@@ -42,6 +43,7 @@ std::string write_case_toml(const CaseConfig& c) {
       num(p.rho0), vec(p.gravity, D), num(p.c0_factor), num(p.c0), num(p.h_max), num(p.gamma), num(p.alpha),
       num(p.beta), num(p.phi_factor), boolean(p.clamp_negative_pressure), boolean(p.wall_viscosity), num(p.wall_D),
       num(p.wall_r0_factor), num(p.rho_min), num(p.rho_max));
+  s += write_scheme_toml(c.scheme);
   const TimeSpec& t = c.time;
   s += fmt::format(
       "\n[time]\nt_end = {}\ncourant = {}\ndt = {}\noutput_interval = {}\nframe_every = {}\n"

@@ -1,6 +1,7 @@
 #include "case/particle_builder.hpp"
 
 #include <cmath>
+#include <type_traits>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include "case/input_error.hpp"
 #include "core/grid_frame.hpp"
 #include "core/kernel.hpp"
+#include "core/physics/kernel_list.hpp"
 
 namespace gridsph {
 
@@ -105,10 +107,9 @@ std::vector<double> flatten(const Points& pts, int dim, const Vec3d& origin) {
   return v;
 }
 
-template <int D>
-double lattice_sum_d(double dx, double h) {
-  auto W = CubicSpline<D, double>::make(h);
-  const int64_t K = int64_t(std::ceil(2 * h / dx)) + 1;
+template <int D, class Kernel>
+double lattice_sum_d(const Kernel& W, double dx, double h) {
+  const int64_t K = int64_t(std::ceil(Kernel::support_factor * h / dx)) + 1;
   int64_t lim[3] = {0, 0, 0};
   for (int d = 0; d < D; ++d) lim[d] = K;
   double s = 0;
@@ -118,10 +119,31 @@ double lattice_sum_d(double dx, double h) {
   return s;
 }
 
+template <int D>
+double lattice_sum_kind(KernelKind kernel, double dx, double h) {
+  return with_kernel<D, double>(kernel, h, [&](const auto& W) { return lattice_sum_d<D>(W, dx, h); });
+}
+
 }  // namespace
 
-double lattice_kernel_sum(int dim, double dx, double h) {
-  return dim == 1 ? lattice_sum_d<1>(dx, h) : dim == 2 ? lattice_sum_d<2>(dx, h) : lattice_sum_d<3>(dx, h);
+double lattice_kernel_sum(int dim, double dx, double h, KernelKind kernel) {
+  return dim == 1 ? lattice_sum_kind<1>(kernel, dx, h)
+                  : dim == 2 ? lattice_sum_kind<2>(kernel, dx, h) : lattice_sum_kind<3>(kernel, dx, h);
+}
+
+double hydrostatic_density(const std::vector<Box>& fluid, int dim, const Vec3d& p, double rho0, double g, double B,
+                           double gamma) {
+  const int up = dim - 1;
+  bool found = false;
+  double top = 0;
+  for (const Box& b : fluid) {
+    bool over = true;  // b's horizontal extent contains p
+    for (int d = 0; d < up; ++d) over = over && p[d] >= b.min[d] && p[d] <= b.max[d];
+    if (over && (!found || b.max[up] > top)) top = b.max[up], found = true;
+  }
+  if (!found || !(g > 0) || !(B > 0)) return rho0;
+  const double depth = top - p[up];
+  return rho0 * std::pow(1 + rho0 * g * depth / B, 1 / gamma);
 }
 
 SolverSetup build_setup(const CaseConfig& c) {
@@ -145,7 +167,8 @@ SolverSetup build_setup(const CaseConfig& c) {
   s.boundary_pos = flatten(boundary, D, c.origin);
 
   // Cell grid over the domain, in absolute coordinates.
-  s.cell_size = 2 * h * (1 + kCellMargin);
+  // The kernel's support (2h, or 3h for the quintic) with the margin.
+  s.cell_size = kernel_support_factor(c.scheme.kernel) * h * (1 + kCellMargin);
   for (int d = 0; d < D; ++d) {
     s.grid_origin[d] = c.domain.min[d] + c.origin[d];
     s.ncell[d] = std::max(1, int(std::ceil((c.domain.max[d] - c.domain.min[d]) / s.cell_size)));
@@ -157,7 +180,12 @@ SolverSetup build_setup(const CaseConfig& c) {
   p.dx = dx;
   p.h = h;
   p.rho0 = ph.rho0;
-  p.mass = ph.rho0 / lattice_kernel_sum(D, dx, h);
+  // Summation density: the mass that gives rho0 on the full lattice; continuity density
+  // (integrated from the initial fluid_rho): rho0 times the particle's volume dx^D.
+  if (c.scheme.density == DensityKind::continuity)
+    p.mass = ph.rho0 * std::pow(dx, D);
+  else
+    p.mass = ph.rho0 / lattice_kernel_sum(D, dx, h, c.scheme.kernel);
   double hmax = ph.h_max;
   if (hmax <= 0) {  // height of the fluid blocks along the vertical (last) axis
     double lo = c.fluid[0].min[size_t(D - 1)], hi = c.fluid[0].max[size_t(D - 1)];
@@ -186,6 +214,23 @@ SolverSetup build_setup(const CaseConfig& c) {
   p.courant = c.time.courant;
   p.rho_min = ph.rho_min;
   p.rho_max = ph.rho_max;
+  // The scheme.
+  const SchemeSpec& sc = c.scheme;
+  p.kernel = sc.kernel;
+  p.density = sc.density;
+  p.diffusion = sc.diffusion;
+  p.diffusion_delta = sc.diffusion_delta;
+  p.viscosity = sc.viscosity;
+  p.nu = sc.nu;
+  p.integrator = sc.integrator;
+  p.verlet_every = sc.verlet_every;
+  p.time_step = sc.time_step;
+  // A continuity density starts from the hydrostatic column (a summation density is computed
+  // from the positions: fluid_rho stays empty, rho0).
+  if (sc.density == DensityKind::continuity) {
+    s.fluid_rho.reserve(fluid.size());
+    for (const Vec3d& q : fluid) s.fluid_rho.push_back(hydrostatic_density(c.fluid, D, q, ph.rho0, g, p.B, ph.gamma));
+  }
   return s;
 }
 

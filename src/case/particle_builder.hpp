@@ -2,6 +2,7 @@
 // CaseConfig -> SolverSetup: the initial particles on the dx lattice (absolute coordinates) and
 // the derived constants (h, mass, c0, B, wall force, cell grid).
 #include <cstddef>
+#include <vector>
 
 #include "case/case_geometry.hpp"
 #include "model/case_config.hpp"
@@ -12,9 +13,18 @@ namespace gridsph {
 // Throws InputError when the case cannot run (no fluid particle left, no sound speed).
 SolverSetup build_setup(const CaseConfig& c);
 
-// Sum over the infinite dx-lattice in `dim` dimensions of W(|k dx|) (cubic spline, support 2h).
-// A full lattice of particles of mass m has density m * S, so m = rho0 / S gives rho0 exactly.
-double lattice_kernel_sum(int dim, double dx, double h);
+// Sum over the infinite dx-lattice in `dim` dimensions of W(|k dx|), W the kernel of that kind
+// (summed over its support, 2h or 3h). A full lattice of particles of mass m has summation
+// density m * S, so m = rho0 / S gives rho0 exactly.
+double lattice_kernel_sum(int dim, double dx, double h, KernelKind kernel = KernelKind::cubic);
+
+// The hydrostatic initial density of a fluid particle at `p` (case frame) for a continuity
+// density: rho0 (1 + rho0 g depth / B)^(1/gamma), the Tait equation (14) solved for
+// p = rho0 g depth. depth = top - p[vertical], the top being the highest max on the vertical
+// (last) axis among the fluid boxes whose horizontal extent (the other axes, closed) contains p;
+// in 1D every fluid box counts. g = |gravity|; rho0 without gravity or without such a box.
+double hydrostatic_density(const std::vector<Box>& fluid, int dim, const Vec3d& p, double rho0, double g, double B,
+                           double gamma);
 
 // What `gridsph check` prints about a case.
 struct CaseSummary {

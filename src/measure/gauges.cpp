@@ -4,8 +4,9 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
-#include "core/kernel.hpp"
+#include "core/physics/kernel_list.hpp"
 
 namespace gridsph {
 
@@ -82,12 +83,12 @@ class CellHash {
   std::vector<uint32_t> start_, items_;
 };
 
-// The Shepard sums of a probe over the hashed fluid particles j < n_own within 2h (ghosts,
+// The Shepard sums of a probe over the hashed fluid particles j < n_own within the support of
+// kernel k (ghosts,
 // hashed for the neighbour counts, belong to their owners' sums).
-template <int D>
-void probe_sums(const CellHash& grid, const Snapshot& s, const std::vector<size_t>& at, size_t n_own, const double* q,
-                double h, double& num, double& den, double& any) {
-  const auto k = CubicSpline<D, double>::make(h);
+template <int D, class Kernel>
+void probe_sums(const Kernel& k, const CellHash& grid, const Snapshot& s, const std::vector<size_t>& at, size_t n_own,
+                const double* q, double& num, double& den, double& any) {
   grid.for_each_near(q, [&](uint32_t j, double r2) {
     if (j >= n_own || !(r2 < k.support2)) return true;
     any = 1;
@@ -111,6 +112,7 @@ GaugeContext make_gauge_context(const CaseConfig& cfg, const SolverSetup& setup)
   g.mass = setup.physics.mass;
   const double* gr = setup.physics.gravity;
   g.g = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
+  g.kernel = setup.physics.kernel;
   return g;
 }
 
@@ -154,8 +156,10 @@ std::vector<double> gauge_partial(const Snapshot& s, const GaugeSpec& spec, cons
   for (size_t i = 0; i < n; ++i)
     for (int d = 0; d < dim; ++d) x[3 * i + d] = s.pos[3 * at[i] + d] - ctx.origin[d];
 
-  const double support2 = 4 * ctx.h * ctx.h;
-  const CellHash grid(x, n, dim, 2 * ctx.h);
+  // The kernel's support: (2h)^2 = 4 h h for the cubic, as each kernel's make(h) gives it.
+  const double support_factor = kernel_support_factor(ctx.kernel);
+  const double support2 = with_kernel<3, double>(ctx.kernel, ctx.h, [](const auto& k) { return k.support2; });
+  const CellHash grid(x, n, dim, support_factor * ctx.h);
 
   // Non-stray: at least front_min_neighbours fluid neighbours within 2h (self excluded), ghosts
   // counted. Only the threshold matters, so each search stops as soon as it is reached.
@@ -195,9 +199,13 @@ std::vector<double> gauge_partial(const Snapshot& s, const GaugeSpec& spec, cons
   for (const auto& pr : spec.probes) {
     const double q[3] = {pr.position[0], dim > 1 ? pr.position[1] : 0.0, dim > 2 ? pr.position[2] : 0.0};
     double num = 0, den = 0, any = 0;
-    if (dim == 1) probe_sums<1>(grid, s, at, nf, q, ctx.h, num, den, any);
-    if (dim == 2) probe_sums<2>(grid, s, at, nf, q, ctx.h, num, den, any);
-    if (dim == 3) probe_sums<3>(grid, s, at, nf, q, ctx.h, num, den, any);
+    auto sums = [&](auto dim_c) {
+      constexpr int D = decltype(dim_c)::value;
+      with_kernel<D, double>(ctx.kernel, ctx.h, [&](const auto& k) { probe_sums<D>(k, grid, s, at, nf, q, num, den, any); });
+    };
+    if (dim == 1) sums(std::integral_constant<int, 1>{});
+    if (dim == 2) sums(std::integral_constant<int, 2>{});
+    if (dim == 3) sums(std::integral_constant<int, 3>{});
     part.insert(part.end(), {num, den, any});
   }
   return part;

@@ -7,7 +7,8 @@
 //   t         simulated time [s]
 //   T         dimensionless time t * sqrt(2 g / a) [-]; NaN if a == 0 or g == 0
 //   x_front   surge front: the largest x of a fluid particle's centre among fluid particles with
-//             at least front_min_neighbours fluid neighbours within 2h (so lone droplets and
+//             at least front_min_neighbours fluid neighbours within the kernel's support (2h;
+//             3h for the quintic; "within 2h" below means the same) (so lone droplets and
 //             splashes ahead of the front do not count), plus 0.5 dx (the water's edge, so the
 //             initial column reports Z = 1) [m]; NaN if none qualifies
 //   Z         x_front / a [-]; NaN if a == 0
@@ -19,14 +20,14 @@
 //   H         h_column / (2 a) [-]; NaN if a == 0
 //   p_<name>  pressure at each probe point, in the order of GaugeSpec::probes: the Shepard-
 //             normalised kernel interpolation sum_j V_j p_j W_ij / sum_j V_j W_ij, V_j = m / rho_j,
-//             over fluid particles within 2h (cubic spline) [Pa]; NaN if no fluid particle
+//             over fluid particles within 2h, W the run's kernel (scheme.kernel) [Pa]; NaN if no fluid particle
 //             is within 2h of the probe
 //   E_kin     kinetic energy of the fluid, sum 0.5 m |v|^2 [J, or J/m in 2D, J/m^2 in 1D]
 //   x_com, y_com (, z_com in 3D)
 //             centre of mass of the fluid [m] (all fluid particles carry the same mass);
 //             NaN if there is no fluid. 1D and 2D have x_com, y_com; 3D adds z_com.
 // Velocities are the snapshot's (the leapfrog's half-step velocities).
-// The neighbour search is a hashed cell grid of cell size 2h in double: O(N) per call.
+// The neighbour search is a hashed cell grid of cell size 2h (the support) in double: O(N) per call.
 #include <string>
 #include <vector>
 
@@ -44,9 +45,11 @@ struct GaugeContext {
   double dx = 0;                 // particle spacing [m]
   double mass = 0;               // mass of one fluid particle [kg, or kg/m^(3-D)]
   double g = 0;                  // |gravity| [m/s^2]
+  KernelKind kernel = KernelKind::cubic;  // the run's kernel (the probes' W, the support of the neighbour counts)
 };
 
-// The context of a case: its origin, dx, and h, mass and |g| as the particle builder derived them.
+// The context of a case: its origin, dx, and h, mass, |g| and the kernel as the particle builder
+// derived them.
 GaugeContext make_gauge_context(const CaseConfig& cfg, const SolverSetup& setup);
 
 std::vector<std::string> gauge_columns(const GaugeSpec& spec, int dim);

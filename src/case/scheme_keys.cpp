@@ -1,0 +1,130 @@
+#include "case/scheme_keys.hpp"
+
+#include <stdexcept>
+
+namespace gridsph {
+
+namespace {
+
+template <class E>
+double ix(E e) {
+  return double(static_cast<int>(e));
+}
+template <class E>
+E as(double v) {
+  return static_cast<E>(int(v));
+}
+
+std::vector<std::string> kernel_choices() {
+  std::vector<std::string> v;
+#define GRIDSPH_KERNEL_NAME(key, Type) v.push_back(#key);
+  GRIDSPH_FOR_EACH_KERNEL(GRIDSPH_KERNEL_NAME)
+#undef GRIDSPH_KERNEL_NAME
+  return v;
+}
+
+KeyRange above(double lo) { return KeyRange{lo, true}; }
+KeyRange at_least(double lo) { return KeyRange{lo, false}; }
+
+// Presets, in the order of the defaults columns below.
+const std::vector<std::string> kPresets = {"paper", "modern"};
+
+}  // namespace
+
+const KeyTable<SchemeSpec>& scheme_key_table() {
+  using K = KeyDesc<SchemeSpec>;
+  static const KeyTable<SchemeSpec> t = {
+      "scheme",
+      kPresets,
+      "the defaults of every key below (a key written explicitly wins); `modern` also makes "
+      "`physics.alpha` 0.01 and `physics.beta` 0 unless `[physics]` sets them",
+      &SchemeSpec::preset,
+      {
+          K{"kernel", KeyKind::choice, kernel_choices(), {"cubic", "wendland_c2"}, {},
+            "smoothing kernel: the paper's cubic spline (support 2h), Wendland C2 / C4 (2h), "
+            "the quintic spline (3h)",
+            [](const SchemeSpec& s) { return ix(s.kernel); },
+            [](SchemeSpec& s, double v) { s.kernel = as<KernelKind>(v); }},
+          K{"density", KeyKind::choice, {"summation", "continuity"}, {"summation", "continuity"}, {},
+            "density by the paper's summation (6), or integrated from the continuity equation "
+            "(initial density: the hydrostatic column)",
+            [](const SchemeSpec& s) { return ix(s.density); },
+            [](SchemeSpec& s, double v) { s.density = as<DensityKind>(v); }},
+          K{"diffusion", KeyKind::choice, {"none", "molteni", "fourtakas"}, {"none", "fourtakas"}, {},
+            "density-diffusion term of the continuity equation (Molteni & Colagrossi 2009; "
+            "Fourtakas et al. 2019); needs `density = \"continuity\"`",
+            [](const SchemeSpec& s) { return ix(s.diffusion); },
+            [](SchemeSpec& s, double v) { s.diffusion = as<DiffusionKind>(v); }},
+          K{"diffusion_delta", KeyKind::number, {}, {"0.1"}, KeyRange{0, true, 1},
+            "δ of the density-diffusion term",
+            [](const SchemeSpec& s) { return s.diffusion_delta; },
+            [](SchemeSpec& s, double v) { s.diffusion_delta = v; }},
+          K{"viscosity", KeyKind::choice, {"artificial", "laminar"}, {"artificial", "artificial"}, {},
+            "Monaghan's artificial viscosity (8) with `physics.alpha`, `physics.beta`, or the laminar "
+            "viscosity of Morris et al. (1997) with `nu`",
+            [](const SchemeSpec& s) { return ix(s.viscosity); },
+            [](SchemeSpec& s, double v) { s.viscosity = as<ViscosityKind>(v); }},
+          K{"nu", KeyKind::number, {}, {"1e-6"}, above(0),
+            "kinematic viscosity of the laminar term [m²/s]",
+            [](const SchemeSpec& s) { return s.nu; },
+            [](SchemeSpec& s, double v) { s.nu = v; }},
+          K{"integrator", KeyKind::choice, {"leapfrog", "symplectic", "verlet"}, {"leapfrog", "symplectic"}, {},
+            "the paper's kick-drift-kick leapfrog (Fig. 1), DualSPHysics' symplectic predictor-corrector, "
+            "or Verlet with an Euler step every `verlet_every` steps",
+            [](const SchemeSpec& s) { return ix(s.integrator); },
+            [](SchemeSpec& s, double v) { s.integrator = as<IntegratorKind>(v); }},
+          K{"verlet_every", KeyKind::integer, {}, {"40"}, at_least(1),
+            "Verlet: an Euler step every N steps",
+            [](const SchemeSpec& s) { return double(s.verlet_every); },
+            [](SchemeSpec& s, double v) { s.verlet_every = int(v); }},
+          K{"time_step", KeyKind::choice, {"monaghan", "dualsphysics"}, {"monaghan", "dualsphysics"}, {},
+            "time-step bound: Monaghan (1992) as the paper, or DualSPHysics' force and viscous bounds",
+            [](const SchemeSpec& s) { return ix(s.time_step); },
+            [](SchemeSpec& s, double v) { s.time_step = as<TimeStepKind>(v); }},
+      }};
+  return t;
+}
+
+SchemeSpec scheme_preset(const std::string& preset) {
+  const auto& t = scheme_key_table();
+  const size_t i = t.preset_index(preset);
+  if (i == t.presets.size()) throw std::out_of_range("unknown scheme preset " + preset);
+  return t.preset_spec(i);
+}
+
+SchemeSpec read_scheme(const toml::table* t, const TomlContext& ctx) {
+  SchemeSpec s = scheme_key_table().read(t, ctx);
+  if (s.diffusion != DiffusionKind::none && s.density != DensityKind::continuity) {
+    // Located at the key written explicitly (the preset may have set the other).
+    const toml::node* n = t ? t->get("diffusion") : nullptr;
+    const std::string diffusion = toml_quote(scheme_key_table().keys[2].choices[size_t(s.diffusion)]);
+    if (!n) n = t ? t->get("density") : nullptr;
+    const bool at_diffusion = !t || t->get("diffusion");
+    ctx.fail(n, at_diffusion ? "scheme.diffusion" : "scheme.density",
+             at_diffusion ? "a density-diffusion term needs scheme.density = \"continuity\" (it is added to the "
+                            "continuity equation), but scheme.density is \"summation\"; set scheme.diffusion = "
+                            "\"none\" or scheme.density = \"continuity\""
+                          : "scheme.density = \"summation\" cannot have the density diffusion scheme.diffusion = " +
+                                diffusion + " (of the preset; the term is added to the continuity equation); "
+                                "set scheme.diffusion = \"none\"",
+             t);
+  }
+  return s;
+}
+
+std::string write_scheme_toml(const SchemeSpec& s) { return scheme_key_table().write(s); }
+
+std::string scheme_keys_markdown() { return scheme_key_table().markdown(); }
+
+SchemePhysicsDefaults scheme_physics_defaults(const std::string& preset) {
+  if (preset == "modern") return {0.01, 0.0};
+  return {};
+}
+
+bool is_paper_scheme(const SchemeSpec& s) {
+  const SchemeSpec p = scheme_preset("paper");
+  return s.kernel == p.kernel && s.density == p.density && s.diffusion == p.diffusion &&
+         s.viscosity == p.viscosity && s.integrator == p.integrator && s.time_step == p.time_step;
+}
+
+}  // namespace gridsph
