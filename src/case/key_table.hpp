@@ -161,31 +161,48 @@ struct KeyTable {
   }
 
   // The README's table of the section: one row per key, a column of defaults per preset.
+  // (Plain appends: GCC 12 warns falsely (-Wrestrict) about chains of std::string operator+.)
   std::string markdown() const {
-    auto code = [](const std::string& x) { return "`" + x + "`"; };
-    auto quoted = [&](const KeyDesc<Spec>& k, const std::string& d) {
-      return code(k.kind == KeyKind::choice ? "\"" + d + "\"" : d);
-    };
+    auto code = [](const std::string& x) { return std::string("`").append(x).append("`"); };
+    auto quote = [](const std::string& x) { return std::string("\"").append(x).append("\""); };
+    std::string out;
+    auto cell = [&](const std::string& x) { out.append(" ").append(x).append(" |"); };
+    const std::string sec = section;
     const size_t ncol = presets.empty() ? 1 : presets.size();
-    std::string out = "| " + std::string(section) + ".key |";
+    out.append("|");
+    cell(sec + ".key");
     if (presets.empty())
-      out += " default |";
+      cell("default");
     else
-      for (const auto& p : presets) out += " " + p + " |";
-    out += " values | meaning |\n|---|";
-    for (size_t i = 0; i < ncol; ++i) out += "---|";
-    out += "---|---|\n";
+      for (const auto& p : presets) cell(p);
+    cell("values");
+    cell("meaning");
+    out.append("\n|---|");
+    for (size_t i = 0; i < ncol; ++i) out.append("---|");
+    out.append("---|---|\n");
     if (!presets.empty()) {
-      out += "| " + code(std::string(section) + ".preset") + " |";
-      for (size_t i = 0; i < ncol; ++i) out += " " + code("\"" + presets[i] + "\"") + " |";
-      out += " " + choices_text(presets, code) + " | " + preset_doc + " |\n";
+      out.append("|");
+      cell(code(sec + ".preset"));
+      for (size_t i = 0; i < ncol; ++i) cell(code(quote(presets[i])));
+      cell(choices_text(presets, code));
+      cell(preset_doc);
+      out.append("\n");
     }
     for (const auto& k : keys) {
-      out += "| " + code(std::string(section) + "." + k.name) + " |";
-      for (size_t i = 0; i < ncol; ++i) out += " " + quoted(k, default_of(k, i)) + " |";
-      std::string values = k.kind == KeyKind::choice ? choices_text(k.choices, code)
-                                                     : (k.kind == KeyKind::integer ? "integer " : "") + k.range.text();
-      out += " " + values + " | " + k.doc + " |\n";
+      out.append("|");
+      cell(code(sec + "." + k.name));
+      for (size_t i = 0; i < ncol; ++i) {
+        const std::string& d = default_of(k, i);
+        cell(code(k.kind == KeyKind::choice ? quote(d) : d));
+      }
+      std::string values;
+      if (k.kind == KeyKind::choice)
+        values = choices_text(k.choices, code);
+      else
+        values.append(k.kind == KeyKind::integer ? "integer " : "").append(k.range.text());
+      cell(values);
+      cell(k.doc);
+      out.append("\n");
     }
     return out;
   }
