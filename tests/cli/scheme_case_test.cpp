@@ -5,8 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
+
+#include <sys/wait.h>
 
 #include "case/case_geometry.hpp"
 #include "case/case_limits.hpp"
@@ -385,6 +389,37 @@ TEST(SchemeCase, GaugesUseTheRunsKernel) {
   const std::vector<double> quintic = measure_gauges(snap, spec, ctx);
   EXPECT_DOUBLE_EQ(col(quintic, "p_q"), 5.0);
   EXPECT_DOUBLE_EQ(col(quintic, "x_front"), 1.0 + 0.025);
+}
+
+// The program stops with exit 2 and one line naming key and value.
+TEST(SchemeCase, ProgramExitsWith2) {
+  struct Bad {
+    std::string sets, expect;
+  };
+  const std::vector<Bad> bad = {
+      {"--set scheme.kernel=quintc", "scheme.kernel = \"quintc\""},
+      {"--set scheme.preset=modern --set run.backend=cuda", "run.backend = \"cuda\""},
+      {"--set scheme.diffusion=fourtakas", "scheme.diffusion = \"fourtakas\""},
+      {"--set scheme.nu=0", "scheme.nu = 0"},
+      {"--set scheme.verlet_every=0", "scheme.verlet_every = 0"},
+      {"--set scheme.diffusion_delta=2", "scheme.diffusion_delta = 2"},
+  };
+  for (const Bad& b : bad) {
+    const std::string cmd = std::string(GRIDSPH_BINARY) + " check " + b.sets + " 2>&1";
+    FILE* f = popen(cmd.c_str(), "r");
+    ASSERT_NE(f, nullptr);
+    std::string out;
+    char buf[512];
+    while (size_t n = fread(buf, 1, sizeof buf, f)) out.append(buf, n);
+    const int st = pclose(f);
+    ASSERT_TRUE(WIFEXITED(st)) << cmd;
+    EXPECT_EQ(WEXITSTATUS(st), 2) << cmd << "\n" << out;
+    EXPECT_NE(out.find(b.expect), std::string::npos) << cmd << "\n" << out;
+  }
+  const std::string ok = std::string(GRIDSPH_BINARY) + " check --set scheme.preset=modern >/dev/null 2>&1";
+  const int st = std::system(ok.c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 0);
 }
 
 }  // namespace
