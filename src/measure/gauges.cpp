@@ -14,8 +14,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Fluid particles hashed by cell (cell size 2h) into a power-of-two table, counting-sorted so
-// each bucket is a contiguous range. A hash rather than a dense grid: one stray particle far
+// Fluid particles hashed by cell (cell size the kernel's support, 2h or 3h) into a power-of-two
+// table, counting-sorted so each bucket is a contiguous range. A hash rather than a dense grid: one stray particle far
 // away must not blow up the grid's extent. Cells sharing a bucket only add candidates, which
 // the distance test rejects; each bucket is visited once per query, so nothing counts twice.
 class CellHash {
@@ -161,7 +161,7 @@ std::vector<double> gauge_partial(const Snapshot& s, const GaugeSpec& spec, cons
   const double support2 = with_kernel<3, double>(ctx.kernel, ctx.h, [](const auto& k) { return k.support2; });
   const CellHash grid(x, n, dim, support_factor * ctx.h);
 
-  // Non-stray: at least front_min_neighbours fluid neighbours within 2h (self excluded), ghosts
+  // Non-stray: at least front_min_neighbours fluid neighbours within the support (self excluded), ghosts
   // counted. Only the threshold matters, so each search stops as soon as it is reached.
   const double need = std::ceil(spec.front_min_neighbours);
   std::vector<uint8_t> non_stray(nf, 0);
