@@ -15,8 +15,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Fluid particles hashed by cell (cell size the kernel's support, 2h or 3h) into a power-of-two
-// table, counting-sorted so each bucket is a contiguous range. A hash rather than a dense grid: one stray particle far
-// away must not blow up the grid's extent. Cells sharing a bucket only add candidates, which
+// table, counting-sorted so each bucket is a contiguous range. A hash rather than a dense grid:
+// one stray particle far away must not blow up the grid's extent. Cells sharing a bucket only add candidates, which
 // the distance test rejects; each bucket is visited once per query, so nothing counts twice.
 class CellHash {
  public:
@@ -84,8 +84,7 @@ class CellHash {
 };
 
 // The Shepard sums of a probe over the hashed fluid particles j < n_own within the support of
-// kernel k (ghosts,
-// hashed for the neighbour counts, belong to their owners' sums).
+// kernel k (ghosts, hashed for the neighbour counts, belong to their owners' sums).
 template <int D, class Kernel>
 void probe_sums(const Kernel& k, const CellHash& grid, const Snapshot& s, const std::vector<size_t>& at, size_t n_own,
                 const double* q, double& num, double& den, double& any) {
@@ -161,8 +160,8 @@ std::vector<double> gauge_partial(const Snapshot& s, const GaugeSpec& spec, cons
   const double support2 = with_kernel<3, double>(ctx.kernel, ctx.h, [](const auto& k) { return k.support2; });
   const CellHash grid(x, n, dim, support_factor * ctx.h);
 
-  // Non-stray: at least front_min_neighbours fluid neighbours within the support (self excluded), ghosts
-  // counted. Only the threshold matters, so each search stops as soon as it is reached.
+  // Non-stray: at least front_min_neighbours fluid neighbours within the support (self
+  // excluded), ghosts counted. Only the threshold matters, so each search stops as soon as it is reached.
   const double need = std::ceil(spec.front_min_neighbours);
   std::vector<uint8_t> non_stray(nf, 0);
 #pragma omp parallel for schedule(dynamic, 4096)
@@ -201,7 +200,8 @@ std::vector<double> gauge_partial(const Snapshot& s, const GaugeSpec& spec, cons
     double num = 0, den = 0, any = 0;
     auto sums = [&](auto dim_c) {
       constexpr int D = decltype(dim_c)::value;
-      with_kernel<D, double>(ctx.kernel, ctx.h, [&](const auto& k) { probe_sums<D>(k, grid, s, at, nf, q, num, den, any); });
+      with_kernel<D, double>(ctx.kernel, ctx.h,
+                             [&](const auto& k) { probe_sums<D>(k, grid, s, at, nf, q, num, den, any); });
     };
     if (dim == 1) sums(std::integral_constant<int, 1>{});
     if (dim == 2) sums(std::integral_constant<int, 2>{});
