@@ -107,9 +107,13 @@ std::vector<double> flatten(const Points& pts, int dim, const Vec3d& origin) {
   return v;
 }
 
-template <int D, class Kernel>
-double lattice_sum_d(const Kernel& W, double dx, double h) {
-  const int64_t K = int64_t(std::ceil(Kernel::support_factor * h / dx)) + 1;
+// The kernel is made here, as before there was a choice of kernels: with -march=native the
+// compiler contracts this sum into FMAs, and the contraction depends on the code around W.w; the
+// paper's mass must stay bit-identical (SchemeCase.CaseWithoutSchemeBuildsAsBefore).
+template <int D, template <int, class> class Kernel>
+double lattice_sum_d(double dx, double h) {
+  auto W = Kernel<D, double>::make(h);
+  const int64_t K = int64_t(std::ceil(Kernel<D, double>::support_factor * h / dx)) + 1;
   int64_t lim[3] = {0, 0, 0};
   for (int d = 0; d < D; ++d) lim[d] = K;
   double s = 0;
@@ -121,7 +125,13 @@ double lattice_sum_d(const Kernel& W, double dx, double h) {
 
 template <int D>
 double lattice_sum_kind(KernelKind kernel, double dx, double h) {
-  return with_kernel<D, double>(kernel, h, [&](const auto& W) { return lattice_sum_d<D>(W, dx, h); });
+  switch (kernel) {
+#define GRIDSPH_LATTICE_SUM(key, Type) \
+  case KernelKind::key: return lattice_sum_d<D, Type>(dx, h);
+    GRIDSPH_FOR_EACH_KERNEL(GRIDSPH_LATTICE_SUM)
+#undef GRIDSPH_LATTICE_SUM
+  }
+  return lattice_sum_d<D, CubicSpline>(dx, h);
 }
 
 }  // namespace

@@ -85,9 +85,13 @@ class CellHash {
 
 // The Shepard sums of a probe over the hashed fluid particles j < n_own within the support of
 // kernel k (ghosts, hashed for the neighbour counts, belong to their owners' sums).
-template <int D, class Kernel>
-void probe_sums(const Kernel& k, const CellHash& grid, const Snapshot& s, const std::vector<size_t>& at, size_t n_own,
-                const double* q, double& num, double& den, double& any) {
+// The kernel is made here, as before there was a choice: with -march=native the compiler contracts
+// these sums into FMAs depending on the code around k.w, and the paper's probes must stay
+// bit-identical.
+template <int D, template <int, class> class Kernel>
+void probe_sums(const CellHash& grid, const Snapshot& s, const std::vector<size_t>& at, size_t n_own, const double* q,
+                double h, double& num, double& den, double& any) {
+  const auto k = Kernel<D, double>::make(h);
   grid.for_each_near(q, [&](uint32_t j, double r2) {
     if (j >= n_own || !(r2 < k.support2)) return true;
     any = 1;
@@ -98,6 +102,17 @@ void probe_sums(const Kernel& k, const CellHash& grid, const Snapshot& s, const 
     den += vw;
     return true;
   });
+}
+
+template <int D>
+void probe_sums_of(KernelKind kernel, const CellHash& grid, const Snapshot& s, const std::vector<size_t>& at,
+                   size_t n_own, const double* q, double h, double& num, double& den, double& any) {
+  switch (kernel) {
+#define GRIDSPH_PROBE_SUMS(key, Type) \
+  case KernelKind::key: return probe_sums<D, Type>(grid, s, at, n_own, q, h, num, den, any);
+    GRIDSPH_FOR_EACH_KERNEL(GRIDSPH_PROBE_SUMS)
+#undef GRIDSPH_PROBE_SUMS
+  }
 }
 
 }  // namespace
@@ -198,14 +213,9 @@ std::vector<double> gauge_partial(const Snapshot& s, const GaugeSpec& spec, cons
   for (const auto& pr : spec.probes) {
     const double q[3] = {pr.position[0], dim > 1 ? pr.position[1] : 0.0, dim > 2 ? pr.position[2] : 0.0};
     double num = 0, den = 0, any = 0;
-    auto sums = [&](auto dim_c) {
-      constexpr int D = decltype(dim_c)::value;
-      with_kernel<D, double>(ctx.kernel, ctx.h,
-                             [&](const auto& k) { probe_sums<D>(k, grid, s, at, nf, q, num, den, any); });
-    };
-    if (dim == 1) sums(std::integral_constant<int, 1>{});
-    if (dim == 2) sums(std::integral_constant<int, 2>{});
-    if (dim == 3) sums(std::integral_constant<int, 3>{});
+    if (dim == 1) probe_sums_of<1>(ctx.kernel, grid, s, at, nf, q, ctx.h, num, den, any);
+    if (dim == 2) probe_sums_of<2>(ctx.kernel, grid, s, at, nf, q, ctx.h, num, den, any);
+    if (dim == 3) probe_sums_of<3>(ctx.kernel, grid, s, at, nf, q, ctx.h, num, den, any);
     part.insert(part.end(), {num, den, any});
   }
   return part;
