@@ -109,6 +109,24 @@ SchemeSpec read_scheme(const toml::table* t, const TomlContext& ctx) {
                                 "set scheme.diffusion = \"none\"",
              t);
   }
+  // What is not built (said here, with the reason, rather than run badly).
+  if (s.integrator == IntegratorKind::verlet) {
+    const toml::node* n = t ? t->get("integrator") : nullptr;
+    ctx.fail(n, "scheme.integrator",
+             "\"verlet\" is not built yet (it needs the previous step's velocity and density saved with every "
+             "particle); use \"symplectic\" or \"leapfrog\"",
+             t);
+  }
+  if (s.density == DensityKind::continuity && s.integrator == IntegratorKind::leapfrog) {
+    const toml::node* n = t ? t->get("integrator") : nullptr;
+    if (!n) n = t ? t->get("density") : nullptr;
+    ctx.fail(n, t && t->get("integrator") ? "scheme.integrator" : "scheme.density",
+             "scheme.density = \"continuity\" with scheme.integrator = \"leapfrog\" is not offered: the paper's "
+             "leapfrog updates the density with the velocity of the step's start, half a step behind the positions, "
+             "and still water then grows unstable (measured: 7 m/s after 0.45 s in a 0.1 m tank, docs/physics.md); "
+             "use scheme.integrator = \"symplectic\"",
+             t);
+  }
   return s;
 }
 

@@ -112,10 +112,10 @@ TEST(SchemeCase, ExplicitKeyOverridesPreset) {
   EXPECT_EQ(s.viscosity, ViscosityKind::laminar);
   EXPECT_EQ(s.nu, 1e-5);
   EXPECT_EQ(s.integrator, IntegratorKind::symplectic);  // the preset's
-  const SchemeSpec p = read("[scheme]\nintegrator = \"verlet\"\nverlet_every = 7\n").scheme;
+  const SchemeSpec p = read("[scheme]\nintegrator = \"symplectic\"\nverlet_every = 7\n").scheme;
   EXPECT_EQ(p.preset, "paper");
   EXPECT_EQ(p.kernel, KernelKind::cubic);
-  EXPECT_EQ(p.integrator, IntegratorKind::verlet);
+  EXPECT_EQ(p.integrator, IntegratorKind::symplectic);
   EXPECT_EQ(p.verlet_every, 7);
 }
 
@@ -166,6 +166,10 @@ TEST(SchemeCase, ParametersOutOfRange) {
   expect_error("[scheme]\nnu = -1e-6\n", "scheme.nu", {"-1e-06", "must be > 0"});
   expect_error("[scheme]\nverlet_every = 0\n", "scheme.verlet_every", {"= 0", ">= 1"});
   expect_error("[scheme]\nverlet_every = 2.5\n", "scheme.verlet_every", {"2.5", "must be an integer"});
+  // what is not built says so, naming the keys
+  expect_error("[scheme]\nintegrator = \"verlet\"\n", "scheme.integrator", {"\"verlet\"", "not built yet"});
+  expect_error("[scheme]\npreset = \"modern\"\nintegrator = \"leapfrog\"\n", "scheme.integrator",
+               {"\"continuity\"", "\"leapfrog\"", "symplectic"});
   expect_error("[scheme]\nnu = \"x\"\n", "scheme.nu", {"must be a number"});
 }
 
@@ -200,7 +204,7 @@ TEST(SchemeCase, WriterRoundTrip) {
       "[scheme]\npreset = \"modern\"\n",
       "[scheme]\npreset = \"modern\"\nkernel = \"wendland_c4\"\ndiffusion = \"molteni\"\ndiffusion_delta = "
       "0.123456789012345678\nviscosity = \"laminar\"\nnu = 8.9e-7\n",
-      "[scheme]\nkernel = \"quintic\"\nintegrator = \"verlet\"\nverlet_every = 17\ntime_step = \"dualsphysics\"\n",
+      "[scheme]\nkernel = \"quintic\"\nintegrator = \"symplectic\"\nverlet_every = 17\ntime_step = \"dualsphysics\"\n",
   };
   for (const auto& sch : schemes) {
     const CaseConfig a = read(sch);
@@ -275,7 +279,7 @@ TEST(SchemeCase, CaseWithoutSchemeBuildsAsBefore) {
 }
 
 TEST(SchemeCase, SetupCopiesTheScheme) {
-  const SolverSetup s = build_setup(read("[scheme]\npreset = \"modern\"\nkernel = \"quintic\"\nintegrator = \"verlet\"\n"
+  const SolverSetup s = build_setup(read("[scheme]\npreset = \"modern\"\nkernel = \"quintic\"\nintegrator = \"symplectic\"\n"
                                          "verlet_every = 9\ndiffusion_delta = 0.3\nviscosity = \"laminar\"\nnu = 3e-6\n"));
   const PhysicsParams& p = s.physics;
   EXPECT_EQ(p.kernel, KernelKind::quintic);
@@ -284,7 +288,7 @@ TEST(SchemeCase, SetupCopiesTheScheme) {
   EXPECT_EQ(p.diffusion_delta, 0.3);
   EXPECT_EQ(p.viscosity, ViscosityKind::laminar);
   EXPECT_EQ(p.nu, 3e-6);
-  EXPECT_EQ(p.integrator, IntegratorKind::verlet);
+  EXPECT_EQ(p.integrator, IntegratorKind::symplectic);
   EXPECT_EQ(p.verlet_every, 9);
   EXPECT_EQ(p.time_step, TimeStepKind::dualsphysics);
   EXPECT_FALSE(p.paper_scheme());
@@ -313,7 +317,7 @@ TEST(SchemeCase, QuinticCellsAndTankFollowItsSupport) {
 }
 
 TEST(SchemeCase, ContinuityMassAndHydrostaticDensity) {
-  const CaseConfig c = read("[physics]\nrho0 = 998\n[scheme]\ndensity = \"continuity\"\n");
+  const CaseConfig c = read("[physics]\nrho0 = 998\n[scheme]\ndensity = \"continuity\"\nintegrator = \"symplectic\"\n");
   const SolverSetup s = build_setup(c);
   EXPECT_EQ(s.physics.mass, 998 * std::pow(0.1, 2));
   ASSERT_EQ(s.fluid_rho.size(), s.n_fluid());
@@ -345,7 +349,7 @@ TEST(SchemeCase, HydrostaticTopIsTheHighestBoxAbove) {
 
 TEST(SchemeCase, ContinuityWithoutGravityStartsAtRho0) {
   const SolverSetup s =
-      build_setup(read("[physics]\ngravity = [0, 0]\nc0 = 10\n[scheme]\ndensity = \"continuity\"\n"));
+      build_setup(read("[physics]\ngravity = [0, 0]\nc0 = 10\n[scheme]\ndensity = \"continuity\"\nintegrator = \"symplectic\"\n"));
   ASSERT_EQ(s.fluid_rho.size(), s.n_fluid());
   for (double r : s.fluid_rho) EXPECT_EQ(r, 1000.0);
 }
