@@ -22,6 +22,7 @@ struct BenchArgs {
   std::optional<int> steps, warmup;
   bool json = false;
   std::vector<std::string> sets;
+  std::string scheme;  // --scheme: the preset
 };
 
 std::vector<std::string> split_modes(const std::string& s) {
@@ -49,6 +50,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--steps,-k", a->steps, "Timed steps (default 100, fewer above 3e5 particles)");
   cmd->add_option("--warmup,-w", a->warmup, "Untimed steps first (default 20, fewer above 3e5 particles)");
   cmd->add_option("--h-factor", a->h_factor, "h = F dx (overrides resolution.h_factor; DualSPHysics: 1.414)");
+  cmd->add_option("--scheme", a->scheme, "paper | modern: the [scheme] preset (the same as --set scheme.preset=...)");
   cmd->add_option("--set", a->sets, "Override a case key, e.g. --set physics.alpha=0.5 (repeatable)");
   cmd->add_flag("--json", a->json, "Also print one JSON object on the last line of stdout");
   cmd->callback([a] {
@@ -60,6 +62,7 @@ void add_bench_command(CLI::App& app) {
     if (!a->precision.empty() && a->precision != "all")
       for (const auto& m : split_modes(a->precision)) check_mode("--precision", m);
     std::vector<std::string> sets = a->sets;
+    if (!a->scheme.empty()) sets.insert(sets.begin(), "scheme.preset=" + a->scheme);
     if (a->h_factor) sets.push_back(fmt::format("resolution.h_factor={:.17g}", *a->h_factor));
     a->common.add_sets(sets);
     CaseLoader load;

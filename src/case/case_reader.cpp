@@ -210,10 +210,7 @@ void read_run(const View& s, const SchemeSpec& scheme, RunSpec& r) {
   s.check(is_precision_name(r.precision), "precision", "must be " + precision_names_text(true));
   r.backend = s.string("backend", r.backend);
   s.check(r.backend == "cpu" || r.backend == "cuda", "backend", "must be \"cpu\" or \"cuda\"");
-  s.check(r.backend != "cuda" || is_paper_scheme(scheme), "backend",
-          "the CUDA backend runs only the paper scheme for now (scheme.preset = " + toml_quote(scheme.preset) +
-              " with its keys is not the paper's cubic, summation, no diffusion, artificial viscosity, leapfrog, "
-              "monaghan); use run.backend = \"cpu\" or scheme.preset = \"paper\"");
+  (void)scheme;  // every scheme runs on both backends
   r.threads = s.integer("threads", r.threads);
   s.check(r.threads >= 0 && r.threads <= 4096, "threads", "must be in [0, 4096] (0: all cores)");
   r.max_lost_fraction = s.number("max_lost_fraction", r.max_lost_fraction);

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 namespace gridsph {
 
 namespace {
@@ -131,6 +133,19 @@ SchemeSpec read_scheme(const toml::table* t, const TomlContext& ctx) {
 }
 
 std::string write_scheme_toml(const SchemeSpec& s) { return scheme_key_table().write(s); }
+
+std::string scheme_summary(const SchemeSpec& s) {
+  const auto& keys = scheme_key_table().keys;
+  auto name = [&](size_t key, int value) { return keys[key].choices[size_t(value)]; };
+  std::string out = s.preset + ": " + kernel_name(s.kernel) + ", " + name(1, int(s.density));
+  if (s.diffusion != DiffusionKind::none)
+    out += " + " + name(2, int(s.diffusion)) + " (delta " + fmt::format("{:g}", s.diffusion_delta) + ")";
+  out += ", " + name(4, int(s.viscosity)) + " viscosity";
+  if (s.viscosity == ViscosityKind::laminar) out += fmt::format(" (nu {:g} m^2/s)", s.nu);
+  out += ", " + name(6, int(s.integrator)) + ", " + name(8, int(s.time_step)) + " time step";
+  if (!is_paper_scheme(s) && s.preset == "paper") out = "paper with changes" + out.substr(5);
+  return out;
+}
 
 std::string scheme_keys_markdown() { return scheme_key_table().markdown(); }
 

@@ -26,6 +26,10 @@ SchemeSpec read_scheme(const toml::table* t, const TomlContext& ctx);
 // "\n[scheme]\n..." with the preset and every key explicit (read back to the same SchemeSpec).
 std::string write_scheme_toml(const SchemeSpec& s);
 
+// One line for messages, run.json and bench: "modern: wendland_c2, continuity + fourtakas (delta 0.1),
+// artificial viscosity, symplectic, dualsphysics time step".
+std::string scheme_summary(const SchemeSpec& s);
+
 // The README's table of the [scheme] keys (markdown).
 std::string scheme_keys_markdown();
 

@@ -233,7 +233,7 @@ class CpuSolver final : public SolverBase<P, D> {
     const auto f = hp_.fluid_view();
     const auto b = hp_.boundary_view();
     const int n = f.n;
-    for (auto* v : {&pr_, &c_, &mu_prev_, &drho_, &drho_prev_}) v->resize(size_t(n));
+    for (auto* v : {&pr_, &c_, &inv_rho_, &mu_prev_, &drho_, &drho_prev_}) v->resize(size_t(n));
     for (int d = 0; d < D; ++d) a_prev_[d].resize(size_t(n));
     const double half_dt = phys_.integrator == IntegratorKind::leapfrog && dt_prev > 0 ? 0.5 * dt_prev : 0.0;
     const int32_t* const ws = wall_start();
@@ -254,6 +254,7 @@ class CpuSolver final : public SolverBase<P, D> {
           f.p[i] = p;
           pr_[size_t(i)] = pressure_term(rho, p);
           c_[size_t(i)] = st_.eos.sound_speed(rho);
+          inv_rho_[size_t(i)] = Real(1) / rho;
           if (half_dt > 0) kick<P, D>(i, f, half_dt);
           for (int d = 0; d < D; ++d) f.a[d][i] = a_prev_[d][size_t(i)] = Real(0);
           f.dtc[i] = mu_prev_[size_t(i)] = drho_[size_t(i)] = drho_prev_[size_t(i)] = Real(0);
@@ -278,7 +279,8 @@ class CpuSolver final : public SolverBase<P, D> {
     with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
       auto sums = [&](int t) {
         cpu::for_share_layers<D>(g_, fstart_.data(), ws, part_, t, [&](int i, const auto& rows) {
-          cpu::scheme_half<P, decltype(kern), D>(i, rows, f, pr_.data(), c_.data(), sums_out, b, g_, kern, st_);
+          cpu::scheme_half<P, decltype(kern), D>(i, rows, f, pr_.data(), c_.data(), inv_rho_.data(), sums_out, b,
+                                                 g_, kern, st_);
         });
       };
       auto finish = [&](int t) {
@@ -461,6 +463,7 @@ class CpuSolver final : public SolverBase<P, D> {
   PhysicsParams phys_;
   SchemeTerms<Real, D> st_;
   std::vector<Real> drho_, drho_prev_;  // drho/dt (own layer; from the previous layer)
+  std::vector<Real> inv_rho_;           // 1 / rho of each fluid particle, this step
   bool mid_step_ = false;               // between a symplectic predictor and corrector
   std::vector<Real> rho_n_, rho_n_tmp_;  // a symplectic step's start density (and its reorder copy)
   std::vector<Vel> v_n_[D], v_n_tmp_[D];  // and start velocity

@@ -18,10 +18,11 @@ struct SchemeSums {
   Split<Real> mu;
 };
 
-// What the sweep reads per fluid particle besides the view: p / rho^2 and the sound speed.
+// What the sweep reads per fluid particle besides the view: p / rho^2, the sound speed and 1 / rho.
 template <class P, class K, int D>
 inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f, const typename P::Real* pr,
-                        const typename P::Real* c, const SchemeSums<typename P::Real, D>& out,
+                        const typename P::Real* c, const typename P::Real* inv_rho,
+                        const SchemeSums<typename P::Real, D>& out,
                         const BoundaryView<P, D>& b, const GridFrame<D>& g, const K& kern_ref,
                         const SchemeTerms<typename P::Real, D>& kref) {
   using Real = typename P::Real;
@@ -31,7 +32,7 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
   const auto pos_i = P::template load<D>(f.x, f.cell, i);
   Vec<D, typename P::Vel> v_i;
   for (int d = 0; d < D; ++d) v_i[d] = f.v[d][i];
-  const Real rho_i = f.rho[i], pr_i = pr[i], c_i = c[i];
+  const Real rho_i = f.rho[i], pr_i = pr[i], c_i = c[i], inv_rho_i = inv_rho[i];
   const Real far = Real(4) * kern.support2;
   Real mine[D][W] = {};
   Real mine_rho[W] = {};
@@ -58,7 +59,8 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
         x += k.hyd[d] * rij[d];
       }
       const Real F = kern.grad_factor(r2);
-      const auto t = scheme_fluid_pair<Real, D>(k, F, r2, vr, x, rho_i, pr_i, c_i, f.rho[j], pr[j], c[j]);
+      const auto t = scheme_fluid_pair<Real, D>(k, F, r2, vr, x, rho_i, inv_rho_i, pr_i, c_i, f.rho[j], inv_rho[j],
+                                                pr[j], c[j]);
       for (int d = 0; d < D; ++d) mine[d][l] += t.s * rij[d] + t.lam * vij[d];
       mine_rho[l] += t.drho + t.diff_i;
       mine_mu[l] = gmax(mine_mu[l], t.abs_mu);

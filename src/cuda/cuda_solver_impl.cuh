@@ -11,6 +11,8 @@
 //   density:   density + EOS -> kick (dt_prev > 0)
 //   forces:    forces, dtc and non-finite count -> min dtc
 //   integrate: kick_drift
+// A scheme other than the paper's ([scheme]) runs scheme_kernels.cuh's kernels in the same places,
+// and the symplectic integrator's second evaluation inside integrate (as the CPU backend does).
 // The particle arrays live on the device (FluidArrays over DeviceBuffer, the list's layout); the
 // base's host copy is the staging area for the initial upload, snapshots and checkpoints.
 #include <cuda_runtime.h>
@@ -34,6 +36,8 @@
 #include "cuda/event_clock.cuh"
 #include "cuda/halo_kernels.cuh"
 #include "cuda/launch.cuh"
+#include "cuda/scheme_kernels.cuh"
+#include "core/physics/kernel_list.hpp"
 #include "particles/particle_arrays.hpp"
 #include "particles/solver_base.hpp"
 
@@ -93,13 +97,23 @@ template <class P, int D>
 class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   using Base = SolverBase<P, D>;
   using Real = typename P::Real;
+  using Vel = typename P::Vel;
   using Base::g_, Base::k_, Base::hp_, Base::bstart_, Base::ncells_;
   using Fluid = FluidArrays<P, D, DeviceBuffer>;
   using Boundary = BoundaryArrays<P, D, DeviceBuffer>;
 
  public:
   explicit CudaSolver(const SolverSetup& s)
-      : CudaRuntime(s.device), Base(s, std::make_unique<EventPhaseClock>(CudaRuntime::stream)) {
+      : CudaRuntime(s.device),
+        Base(s, std::make_unique<EventPhaseClock>(CudaRuntime::stream)),
+        paper_(s.physics.paper_scheme()),
+        phys_(s.physics),
+        st_(SchemeTerms<Real, D>::make(s.physics)) {
+    if (!paper_ && this->decomposed())
+      throw std::invalid_argument("a scheme other than the paper's runs in one process only for now "
+                                  "(decomposed runs: [scheme] preset = \"paper\")");
+    if (!paper_ && phys_.integrator == IntegratorKind::verlet)
+      throw std::invalid_argument("scheme.integrator = \"verlet\" is not built yet: use leapfrog or symplectic");
     // Sort keys (bin, id): the bins 0 .. ncells (ncells: removed) above the ids' bits.
     id_bits_ = bits_for(hp_.n_fluid_initial > 0 ? hp_.n_fluid_initial - 1 : 0);
     key_bits_ = id_bits_ + bits_for(uint64_t(ncells_));
@@ -164,6 +178,10 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     for (auto* b : {&flag_a_, &flag_b_, &flag_c_}) b->resize(cap);
     keys_.resize(cap);
     keys_sorted_.resize(cap);
+    if (!paper_) {
+      for (auto* b : {&drho_, &rho_n_, &rho_tmp_}) b->resize(cap);
+      for (int d = 0; d < D; ++d) v_n_[d].resize(cap), v_tmp_[d].resize(cap);
+    }
     size_t sort_bytes = 0, min_bytes = 0, select_bytes = 0;
     GRIDSPH_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, sort_bytes, keys_.data(), keys_sorted_.data(),
                                                        iota_.data(), perm_.data(), int(cap), 0, key_bits_, stream));
@@ -212,7 +230,24 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     if (keep > 0)
       launch("gather", gather_kernel<P, D>, blocks_for(keep, kBlock), kBlock, stream, fluid(), dst,
              static_cast<const int32_t*>(perm_.data()));
+    const int32_t* const perm = perm_.data();
+    if (keep > 0 && continuity()) {  // a continuity density is state: it moves with its particle
+      launch("gather_rho", gather_array_kernel<Real>, blocks_for(keep, kBlock), kBlock, stream,
+             static_cast<const Real*>(f_.rho.data()), scratch_.rho.data(), perm, keep);
+    }
+    if (keep > 0 && mid_step_) {  // a symplectic step's start values
+      launch("gather_rho_n", gather_array_kernel<Real>, blocks_for(keep, kBlock), kBlock, stream,
+             static_cast<const Real*>(rho_n_.data()), rho_tmp_.data(), perm, keep);
+      for (int d = 0; d < D; ++d)
+        launch("gather_v_n", gather_array_kernel<Vel>, blocks_for(keep, kBlock), kBlock, stream,
+               static_cast<const Vel*>(v_n_[d].data()), v_tmp_[d].data(), perm, keep);
+    }
     f_.swap_fields(scratch_, kPermuted);
+    if (continuity()) f_.rho.swap(scratch_.rho);
+    if (mid_step_) {
+      rho_n_.swap(rho_tmp_);
+      for (int d = 0; d < D; ++d) v_n_[d].swap(v_tmp_[d]);
+    }
     set_count(keep);
     launch("cell_start", cell_start_kernel, blocks_for(int64_t(ncells_) + 1, kBlock), kBlock, stream,
            static_cast<const int32_t*>(f_.lin.data()), keep, ncells_, fstart_.data());
@@ -223,6 +258,15 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     if (n == 0) return;
     const auto f = fluid();
     const CellTable fc{fstart_.data()}, bc{bstart_dev_.data()};
+    if (!paper_) {
+      with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+        launch("scheme_density", scheme_density_kernel<P, D, decltype(kern)>, blocks_for(n, kBlockPair), kBlockPair,
+               stream, f, fc, b_.view(), bc, g_, kern, st_, !continuity());
+      });
+      if (phys_.integrator == IntegratorKind::leapfrog && dt_prev > 0)
+        launch("kick", kick_kernel<P, D>, blocks_for(n, kBlock), kBlock, stream, f, 0.5 * dt_prev);
+      return;
+    }
     launch("density", density_kernel<P, D>, blocks_for(n, kBlockPair), kBlockPair, stream, f, fc, b_.view(), bc, g_,
            k_);
     if (dt_prev > 0) launch("kick", kick_kernel<P, D>, blocks_for(n, kBlock), kBlock, stream, f, 0.5 * dt_prev);
@@ -233,8 +277,15 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     GRIDSPH_CUDA_CHECK(cudaMemsetAsync(flags_.data() + 1, 0, sizeof(int), stream));
     if (n > 0) {
       const CellTable fc{fstart_.data()}, bc{bstart_dev_.data()};
-      launch("force", force_kernel<P, D>, blocks_for(n, kBlockPair), kBlockPair, stream, fluid(), fc, b_.view(),
-             bc, g_, k_, flags_.data() + 1);
+      if (paper_) {
+        launch("force", force_kernel<P, D>, blocks_for(n, kBlockPair), kBlockPair, stream, fluid(), fc, b_.view(),
+               bc, g_, k_, flags_.data() + 1);
+      } else {
+        with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+          launch("scheme_force", scheme_force_kernel<P, D, decltype(kern)>, blocks_for(n, kBlockPair), kBlockPair,
+                 stream, fluid(), fc, b_.view(), bc, g_, kern, st_, drho_.data(), flags_.data() + 1);
+        });
+      }
       size_t bytes = temp_.size();
       GRIDSPH_CUDA_CHECK(cub::DeviceReduce::Min(temp_.data(), bytes, f_.dtc.data(), dt_min_.data(), n, stream));
       GRIDSPH_CUDA_CHECK(
@@ -254,8 +305,43 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
 
   void integrate(double dt) override {
     const int n = n_;
+    if (!paper_) return scheme_integrate(dt);
     if (n > 0) launch("kick_drift", kick_drift_kernel<P, D>, blocks_for(n, kBlock), kBlock, stream, fluid(), dt, g_);
     // No wait: the next begin_step's first synchronisation covers it.
+  }
+
+  // ---- the configurable scheme (as CpuSolver::scheme_integrate) --------------------------------
+  bool continuity() const { return phys_.density == DensityKind::continuity; }
+  VelArrays<P, D> v_n() const {
+    VelArrays<P, D> v;
+    for (int d = 0; d < D; ++d) v.d[d] = v_n_[d].data();
+    return v;
+  }
+  void scheme_integrate(double dt) {
+    Real* const drho = continuity() ? drho_.data() : nullptr;
+    if (phys_.integrator == IntegratorKind::leapfrog) {
+      if (n_ > 0)
+        launch("scheme_leapfrog", scheme_leapfrog_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
+               static_cast<const Real*>(drho), dt, g_);
+      return;
+    }
+    if (n_ > 0)
+      launch("symplectic_predict", symplectic_predict_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
+             v_n(), rho_n_.data(), static_cast<const Real*>(drho), dt, g_);
+    this->clock_->mark(Phase::integrate);
+    mid_step_ = true;
+    sort();
+    mid_step_ = false;
+    this->clock_->mark(Phase::search);
+    density(0.0);
+    this->clock_->mark(Phase::density);
+    const ForceSummary r = forces();
+    this->clock_->mark(Phase::forces);
+    if (r.non_finite) this->report_non_finite();
+    if (n_ > 0)
+      launch("symplectic_correct", symplectic_correct_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
+             v_n(), static_cast<const Real*>(rho_n_.data()), static_cast<const Real*>(continuity() ? drho_.data() : nullptr),
+             dt, g_);
   }
 
   void pull(unsigned flags) const override {
@@ -451,6 +537,13 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   DeviceBuffer<uint64_t> keys_, keys_sorted_;
   DeviceBuffer<Real> dt_min_;
   DeviceBuffer<unsigned char> temp_;  // CUB temporary storage (sort and reduction)
+  // The configurable scheme (unused by the paper's).
+  bool paper_;
+  PhysicsParams phys_;
+  SchemeTerms<Real, D> st_;
+  bool mid_step_ = false;                  // between a symplectic predictor and corrector
+  DeviceBuffer<Real> drho_, rho_n_, rho_tmp_;  // drho/dt; a symplectic step's start density, its reorder copy
+  DeviceBuffer<Vel> v_n_[D], v_tmp_[D];        // and start velocity
   std::unique_ptr<CudaFrameSource<P, D>> frames_;  // last: it goes first
 };
 

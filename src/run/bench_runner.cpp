@@ -1,5 +1,7 @@
 #include "run/bench_runner.hpp"
 
+#include "case/scheme_keys.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -199,6 +201,7 @@ std::vector<BenchResult> run_bench(const CaseConfig& cfg_in, const BenchOptions&
   for (auto& l : lanes) {
     BenchResult r;
     r.case_name = cfg.name;
+    r.scheme = scheme_summary(cfg.scheme);
     r.precision = l.solver->precision();
     r.backend = l.solver->backend();
     r.dim = cfg.dim;
@@ -229,6 +232,7 @@ nlohmann::json bench_json(const BenchResult& r) {
   j["steps"] = r.steps;
   j["warmup"] = r.warmup;
   j["precision"] = r.precision;
+  j["scheme"] = r.scheme;
   j["backend"] = r.backend;
   j["threads"] = r.threads;
   j["dim"] = r.dim;
@@ -298,9 +302,12 @@ std::string format_bench(const BenchResult& r) {
   std::string s;
   s += fmt::format("bench       {} ({}D), precision {}, backend {}, {} threads\n", r.case_name, r.dim, r.precision,
                    r.backend, r.threads);
+  s += fmt::format("scheme      {}\n", r.scheme);
   s += fmt::format("particles   {} fluid + {} boundary = {}\n", r.n_fluid, r.n_boundary, r.particles());
   s += fmt::format("resolution  dx = {:.6g} m, h = {:.6g} m (h/dx = {:.4g})\n", r.dx, r.h, r.h_factor);
-  s += fmt::format("steps       {} timed after {} warm-up, {:.4g} s simulated\n", r.steps, r.warmup, r.sim_time);
+  s += fmt::format("steps       {} timed after {} warm-up, {:.4g} s simulated ({:.4g} s of wall time per simulated "
+                   "second)\n",
+                   r.steps, r.warmup, r.sim_time, r.sim_time > 0 ? r.seconds / r.sim_time : 0.0);
   s += fmt::format("time        {:.4f} s, {:.2f} steps/s\n", r.seconds, r.steps_per_s());
   s += fmt::format("throughput  {:.4g} particle-steps/s (all particles), {:.4g} (fluid only)\n",
                    r.particle_steps_per_s(), r.fluid_particle_steps_per_s());

@@ -47,6 +47,7 @@ ScaledCase scale_case_to_particles(const CaseLoader& load, double target, double
 
 struct BenchResult {
   std::string case_name, precision, backend;
+  std::string scheme;  // scheme_summary() of the case's [scheme]
   int dim = 0, threads = 0, steps = 0, warmup = 0;
   size_t n_fluid = 0, n_boundary = 0;
   double dx = 0, h = 0, h_factor = 0;

@@ -12,13 +12,7 @@ std::unique_ptr<Solver> make_solver(const SolverSetup& setup, const std::string&
   if (backend == "cpu") return make_cpu_solver(setup, precision);
   // The CUDA library linked into this program: the real one, or the stand-in of a build without
   // CUDA, which throws BackendUnavailable (src/cuda/cuda_unavailable.cpp).
-  if (backend == "cuda") {
-    if (!setup.physics.paper_scheme())
-      throw std::invalid_argument(
-          "the cuda backend runs the paper's scheme only for now ([scheme] preset = \"paper\"); "
-          "the other schemes run on the cpu backend");
-    return make_cuda_solver(setup, precision);
-  }
+  if (backend == "cuda") return make_cuda_solver(setup, precision);
   throw std::invalid_argument(fmt::format("unknown backend '{}' (expected cpu or cuda)", backend));
 }
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "case/scheme_keys.hpp"
 #include "io/atomic_file.hpp"
 
 namespace gridsph {
@@ -17,6 +18,7 @@ void write_run_json(const std::string& dir, const CaseConfig& cfg, const SolverS
   j["case"] = {{"name", cfg.name}, {"source", cfg.source}, {"dimension", cfg.dim},
                {"origin", {cfg.origin[0], cfg.origin[1], cfg.origin[2]}}};
   j["precision"] = res.precision;
+  j["scheme"] = scheme_summary(cfg.scheme);
   j["backend"] = res.backend;
   j["threads"] = res.threads;
   j["parallel"] = facts.parallel;

@@ -183,3 +183,85 @@ TEST(SchemeOptions, EveryOptionIsThreadCountIndependentAndResumesBitForBit) {
 }
 
 }  // namespace
+
+namespace {
+
+// ---- the CUDA backend (a real device, or the emulated one in gridsph_tests_emu) -------------
+// The small dam break (support/short_runs.hpp) under each option, 200 fixed steps on the CPU and
+// on the CUDA backend: the GPU gathers each particle's neighbours in cell order where the CPU adds
+// each pair to both particles, so the sums round differently (~1 ulp), as in the paper's scheme
+// (cuda_backend_test.cpp, MatchesCpuAfter200Steps, whose tolerances these are).
+class SchemeOnCuda : public ::testing::TestWithParam<Combo> {};
+
+const std::vector<std::string>& cuda_options() {
+  static const std::vector<std::string> o = {
+      "preset = \"modern\"",
+      "preset = \"modern\"\nkernel = \"cubic\"",
+      "preset = \"modern\"\nkernel = \"wendland_c4\"",
+      "preset = \"modern\"\nkernel = \"quintic\"",
+      "preset = \"modern\"\ndiffusion = \"molteni\"",
+      "preset = \"modern\"\nviscosity = \"laminar\"\nnu = 1e-4",
+      "kernel = \"wendland_c2\"",  // summation density, leapfrog
+  };
+  return o;
+}
+
+SolverSetup dam_break_with(const std::string& scheme, int n = 12) {
+  return build_setup(read_case_string(small_dam_break_toml(n) + "\n[scheme]\n" + scheme + "\n", "<small dam break>"));
+}
+
+TEST_P(SchemeOnCuda, MatchesTheCpuUnderEveryOption) {
+  const Combo c = GetParam();
+  for (const auto& option : cuda_options()) {
+    SCOPED_TRACE((::testing::Message() << "[scheme] " << option << "; " << describe(c)));
+    const SolverSetup s = dam_break_with(option);
+    ASSERT_FALSE(s.physics.paper_scheme());
+    const Snapshot a = run_steps(s, c.mode, 200, 5e-5, 1, "cpu");
+    const Snapshot b = run_steps(s, c.mode, 200, 5e-5, 1, "cuda");
+    ASSERT_EQ(a.n_fluid, s.n_fluid());
+    ASSERT_EQ(b.n_fluid, s.n_fluid());
+    const double rms = rms_position_difference(a, b) / s.physics.dx;
+    const double tol = c.mode == "double" ? 1e-9 : 1e-3;
+    EXPECT_LT(rms, tol);
+    double max_v = 0, drho = 0;
+    for (size_t i = 0; i < b.n_fluid; ++i) {
+      max_v = std::max(max_v, std::abs(b.vel[3 * i + 1]));
+      drho = std::max(drho, std::abs(a.rho[i] - b.rho[i]));
+    }
+    EXPECT_GT(max_v, 0.01);  // the column has started to fall
+    std::printf("  [scheme] %s; %s: rms(cuda - cpu) / dx = %.3e, max |drho| = %.3e\n", option.c_str(),
+                describe(c).c_str(), rms, drho);
+  }
+}
+
+// A state saved after 30 steps and loaded into a new CUDA solver continues bit for bit (the
+// continuity density travels in the checkpoint), and a repeated run gives the same bits.
+TEST_P(SchemeOnCuda, ResumesBitForBit) {
+  const Combo c = GetParam();
+  const SolverSetup s = dam_break_with("preset = \"modern\"");
+  auto run = [&](Solver& solver, int steps) {
+    for (int k = 0; k < steps; ++k) {
+      solver.begin_step(5e-5);
+      solver.end_step(5e-5);
+    }
+  };
+  auto straight = make_solver(s, "cuda", c.mode);
+  run(*straight, 30);
+  std::stringstream state;
+  straight->save_state(state);
+  run(*straight, 30);
+  auto resumed = make_solver(s, "cuda", c.mode);
+  resumed->load_state(state);
+  run(*resumed, 30);
+  Snapshot a, b;
+  straight->snapshot(a);
+  resumed->snapshot(b);
+  EXPECT_EQ(a.pos, b.pos);
+  EXPECT_EQ(a.vel, b.vel);
+  EXPECT_EQ(a.rho, b.rho);
+}
+
+INSTANTIATE_TEST_SUITE_P(Device, SchemeOnCuda, ::testing::ValuesIn(cuda_combos(all_modes())), combo_name);
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SchemeOnCuda);
+
+}  // namespace

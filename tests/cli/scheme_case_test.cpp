@@ -173,13 +173,9 @@ TEST(SchemeCase, ParametersOutOfRange) {
   expect_error("[scheme]\nnu = \"x\"\n", "scheme.nu", {"must be a number"});
 }
 
-TEST(SchemeCase, CudaBackendRunsOnlyThePaperScheme) {
-  expect_error("[scheme]\npreset = \"modern\"\n[run]\nbackend = \"cuda\"\n", "run.backend",
-               {"t.toml:18", "\"cuda\"", "CUDA backend runs only the paper scheme"});
-  expect_error("[scheme]\nkernel = \"quintic\"\n", "run.backend", {"(from --set)", "only the paper scheme"},
-               {"run.backend=cuda"});
-  expect_error("", "run.backend", {"only the paper scheme"}, {"run.backend=cuda", "scheme.preset=modern"});
-  // The paper's components with other parameters are still the paper scheme.
+TEST(SchemeCase, EverySchemeIsAcceptedOnEitherBackend) {
+  EXPECT_NO_THROW(read("[scheme]\npreset = \"modern\"\n[run]\nbackend = \"cuda\"\n"));
+  EXPECT_NO_THROW(read("[scheme]\nkernel = \"quintic\"\n", {"run.backend=cuda"}));
   EXPECT_NO_THROW(read("[scheme]\nnu = 2e-6\nverlet_every = 3\n[run]\nbackend = \"cuda\"\n"));
 }
 

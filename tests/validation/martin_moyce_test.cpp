@@ -16,6 +16,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "case/case_reader.hpp"
 #include "io/csv_writer.hpp"
@@ -71,15 +73,15 @@ Series read_columns(const std::string& path, const std::string& xcol, const std:
 
 }  // namespace
 
-class MartinMoyce : public ::testing::TestWithParam<Combo> {};
-
-TEST_P(MartinMoyce, DamBreakFollowsTheExperiment) {
-  const Combo c = GetParam();
-    const auto out = std::filesystem::temp_directory_path() / ("gridsph_validation_mm_" + c.backend + "_" + c.mode);
-  CaseConfig cfg = read_case_file(source_file("cases/dam_break_2d.toml"),
-                                  {"physics.alpha=0.1", "physics.beta=0.0", "resolution.dx=0.00119062500", "time.t_end=0.175",
+// The run and the comparison, with the validation viscosity or the keys in `scheme_keys`.
+static void check_against_experiment(const Combo& c, const std::vector<std::string>& scheme_keys, const std::string& tag) {
+  const auto out =
+      std::filesystem::temp_directory_path() / ("gridsph_validation_mm_" + tag + c.backend + "_" + c.mode);
+  std::vector<std::string> keys = {"resolution.dx=0.00119062500", "time.t_end=0.175",
                                    "time.output_interval=0.0025", "time.frame_every=0",
-                                   "run.backend=\"" + c.backend + "\"", "run.precision=\"" + c.mode + "\""});
+                                   "run.backend=\"" + c.backend + "\"", "run.precision=\"" + c.mode + "\""};
+  keys.insert(keys.end(), scheme_keys.begin(), scheme_keys.end());
+  CaseConfig cfg = read_case_file(source_file("cases/dam_break_2d.toml"), keys);
   RunOptions opt;
   opt.out_dir = out.string();
   opt.overwrite = true;
@@ -123,4 +125,30 @@ TEST_P(MartinMoyce, DamBreakFollowsTheExperiment) {
   }
 }
 
+class MartinMoyce : public ::testing::TestWithParam<Combo> {};
+
+TEST_P(MartinMoyce, DamBreakFollowsTheExperiment) {
+  check_against_experiment(GetParam(), {"physics.alpha=0.1", "physics.beta=0.0"}, "");
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, MartinMoyce, ::testing::ValuesIn(backend_combos(all_modes())), combo_name);
+
+// The modern scheme ([scheme] preset = "modern": Wendland C2, continuity density with Fourtakas'
+// diffusion, symplectic, alpha = 0.01 as DualSPHysics runs it) within the same band. CPU only
+// (the other backends run the paper's scheme only, for now), in double and in grid.
+class MartinMoyceModern : public ::testing::TestWithParam<Combo> {};
+
+TEST_P(MartinMoyceModern, DamBreakFollowsTheExperiment) {
+  check_against_experiment(GetParam(), {"scheme.preset=\"modern\"", "physics.alpha=0.01", "physics.beta=0.0"},
+                           "modern_");
+}
+
+static std::vector<Combo> cpu_only(const std::vector<Combo>& all) {
+  std::vector<Combo> out;
+  for (const Combo& c : all)
+    if (c.backend == "cpu") out.push_back(c);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cpu, MartinMoyceModern, ::testing::ValuesIn(cpu_only(backend_combos({"double", "grid"}))),
+                         combo_name);

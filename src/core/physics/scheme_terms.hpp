@@ -91,21 +91,23 @@ struct SchemePair {
 };
 
 // One fluid-fluid pair. r2 = |r_ij|^2 (out of reach: every result 0, through F = 0), vr = v_ij . r_ij,
-// x = hyd . r_ij; rho, pr = p/rho^2, c of both.
+// x = hyd . r_ij; rho, 1/rho, pr = p/rho^2, c of both. The terms that are off (zero coefficient)
+// are skipped: the branch is the same for every pair of a run.
 template <class T, int D>
-GRIDSPH_HD SchemePair<T> scheme_fluid_pair(const SchemeTerms<T, D>& k, T F, T r2, T vr, T x, T rho_i, T pr_i,
-                                           T c_i, T rho_j, T pr_j, T c_j) {
+GRIDSPH_HD SchemePair<T> scheme_fluid_pair(const SchemeTerms<T, D>& k, T F, T r2, T vr, T x, T rho_i, T inv_rho_i,
+                                           T pr_i, T c_i, T rho_j, T inv_rho_j, T pr_j, T c_j) {
   SchemePair<T> o;
   const T mu = k.visc.mu(vr, r2);
   const T pi_ij = k.visc.pi(vr, mu, T(0.5) * (c_i + c_j), T(0.5) * (rho_i + rho_j));
   o.s = -k.mass * (pr_i + pr_j + pi_ij) * F;
-  const T fr = F * r2 / (r2 + k.eta2);
-  o.lam = k.laminar * fr / (rho_i + rho_j);
+  const bool laminar = k.laminar != T(0), diffusion = k.ddt != T(0);
+  const T fr = laminar || diffusion ? F * r2 / (r2 + k.eta2) : T(0);
+  o.lam = laminar ? k.laminar * fr / (rho_i + rho_j) : T(0);
   o.drho = k.mass * F * vr;
   const T base = k.ddt * fr;
   const T d_ij = rho_i - rho_j;
-  o.diff_i = base * (d_ij + k.hydrostatic(x)) / rho_j;
-  o.diff_j = base * (k.hydrostatic(-x) - d_ij) / rho_i;
+  o.diff_i = diffusion ? base * (d_ij + k.hydrostatic(x)) * inv_rho_j : T(0);
+  o.diff_j = diffusion ? base * (k.hydrostatic(-x) - d_ij) * inv_rho_i : T(0);
   o.abs_mu = F != T(0) ? (mu < T(0) ? -mu : mu) : T(0);
   return o;
 }
@@ -121,7 +123,7 @@ GRIDSPH_HD SchemePair<T> scheme_wall_pair(const SchemeTerms<T, D>& k, T F, T r2,
   const T pr_j_raw = pr_i - gr / rho_i;  // (p_i - rho_i g . r_ij) / rho_i^2
   const T pr_j = k.eos.clamp && pr_j_raw < T(0) ? T(0) : pr_j_raw;
   o.s = -k.mass * (pr_i + pr_j + pi_ij) * F + k.wall.factor(r2);
-  o.lam = k.wall_visc * k.laminar * F * r2 / ((r2 + k.eta2) * (rho_i + rho_i));
+  o.lam = k.wall_visc != T(0) && k.laminar != T(0) ? k.laminar * F * r2 / ((r2 + k.eta2) * (rho_i + rho_i)) : T(0);
   o.drho = k.mass * F * vr;
   o.diff_i = o.diff_j = T(0);
   o.abs_mu = F != T(0) ? (mu < T(0) ? -mu : mu) : T(0);

@@ -1,0 +1,117 @@
+#pragma once
+// The configurable scheme's sums for one particle i as pure gathers, written once for every
+// policy, dimension and kernel: the CUDA backend's loops (one thread per particle) and the
+// reference the CPU's symmetric sweep (cpu/scheme_half.hpp) is tested against. Each reads its
+// neighbours and writes only particle i, in a fixed order (cell order, then sorted order within a
+// cell); the per-pair terms are scheme_terms.hpp's, as on the CPU. What a neighbour j needs
+// (p / rho^2, its sound speed, 1 / rho) is computed per pair from its density and pressure,
+// with the same expressions as the CPU's per-particle arrays, so the same bits.
+#include "core/interaction.hpp"
+#include "core/neighbour_rows.hpp"
+#include "core/particle_view.hpp"
+#include "core/physics/scheme_terms.hpp"
+
+namespace gridsph {
+
+// Summation density, eq. (6), with kernel K: rho_i = m sum_j W_ij over fluid and wall neighbours,
+// self included (as density_of, with the run's kernel).
+template <class P, int D, class K>
+GRIDSPH_HD typename P::Real density_of_with(int i, const FluidView<P, D>& f, CellTable fc, const BoundaryView<P, D>& b,
+                                            CellTable bc, const GridFrame<D>& g, const K& kern,
+                                            typename P::Real mass) {
+  using Real = typename P::Real;
+  const auto pi = P::template load<D>(f.x, f.cell, i);
+  const Vec<D, int32_t> ci = g.unlinear(f.lin[i]);
+  Real sum = Real(0);
+  const RowRanges<D> fr = candidate_rows<D>(g, ci, fc.start);
+  for (int r = 0; r < fr.count; ++r)
+    for (int j = fr.begin[r]; j < fr.end[r]; ++j) {
+      const auto rij = P::pair_vector(pi, P::template load<D>(f.x, f.cell, j), g);
+      const Real r2 = dot(rij, rij);
+      if (r2 < kern.support2) sum += kern.w(r2);
+    }
+  if (b.n > 0) {
+    const RowRanges<D> br = candidate_rows<D>(g, ci, bc.start);
+    for (int r = 0; r < br.count; ++r)
+      for (int j = br.begin[r]; j < br.end[r]; ++j) {
+        const auto rij = P::pair_vector(pi, P::template load<D>(b.x, b.cell, j), g);
+        const Real r2 = dot(rij, rij);
+        if (r2 < kern.support2) sum += kern.w(r2);
+      }
+  }
+  return mass * sum;
+}
+
+template <class Real, int D>
+struct SchemeForce {
+  Vec<D, Real> a;  // acceleration with gravity
+  Real drho;       // drho/dt (continuity and diffusion)
+  Real dt;         // the particle's time-step bound (before the Courant factor)
+};
+
+// Momentum, viscosity, continuity and diffusion of particle i over every neighbour, then gravity
+// and the bound (scheme_finish).
+template <class P, int D, class K>
+GRIDSPH_HD SchemeForce<typename P::Real, D> scheme_force_of(int i, const FluidView<P, D>& f, CellTable fc,
+                                                            const BoundaryView<P, D>& b, CellTable bc,
+                                                            const GridFrame<D>& g, const K& kern,
+                                                            const SchemeTerms<typename P::Real, D>& k) {
+  using Real = typename P::Real;
+  const auto pos_i = P::template load<D>(f.x, f.cell, i);
+  const Vec<D, int32_t> ci = g.unlinear(f.lin[i]);
+  Vec<D, typename P::Vel> v_i;
+  for (int d = 0; d < D; ++d) v_i[d] = f.v[d][i];
+  const Real rho_i = f.rho[i], pr_i = pressure_term(rho_i, f.p[i]), c_i = k.eos.sound_speed(rho_i);
+  const Real inv_rho_i = Real(1) / rho_i;
+  Vec<D, Real> acc = zero_vec<D, Real>();
+  Real drho = Real(0), max_mu = Real(0);
+  const RowRanges<D> fr = candidate_rows<D>(g, ci, fc.start);
+  for (int r = 0; r < fr.count; ++r)
+    for (int j = fr.begin[r]; j < fr.end[r]; ++j) {
+      if (j == i) continue;
+      const auto rij = P::pair_vector(pos_i, P::template load<D>(f.x, f.cell, j), g);
+      const Real r2 = dot(rij, rij);
+      if (!(r2 < kern.support2)) continue;
+      Real vij[D];
+      Real vr = Real(0), x = Real(0);
+      for (int d = 0; d < D; ++d) {
+        vij[d] = Real(v_i[d] - f.v[d][j]);
+        vr += vij[d] * rij[d];
+        x += k.hyd[d] * rij[d];
+      }
+      const Real rho_j = f.rho[j];
+      const Real F = kern.grad_factor(r2);
+      const auto t = scheme_fluid_pair<Real, D>(k, F, r2, vr, x, rho_i, inv_rho_i, pr_i, c_i, rho_j, Real(1) / rho_j,
+                                                pressure_term(rho_j, f.p[j]), k.eos.sound_speed(rho_j));
+      for (int d = 0; d < D; ++d) acc[d] += t.s * rij[d] + t.lam * vij[d];
+      drho += t.drho + t.diff_i;
+      max_mu = gmax(max_mu, t.abs_mu);
+    }
+  if (b.n > 0) {
+    const Real reach2 = gmax(kern.support2, k.wall.r0sq);
+    const RowRanges<D> br = candidate_rows<D>(g, ci, bc.start);
+    for (int r = 0; r < br.count; ++r)
+      for (int j = br.begin[r]; j < br.end[r]; ++j) {
+        const auto rij = P::pair_vector(pos_i, P::template load<D>(b.x, b.cell, j), g);
+        const Real r2 = dot(rij, rij);
+        if (!(r2 < reach2)) continue;
+        Real vr = Real(0), gr = Real(0);
+        for (int d = 0; d < D; ++d) {
+          vr += Real(v_i[d]) * rij[d];
+          gr += k.gravity[d] * rij[d];
+        }
+        const Real F = kern.grad_factor(r2);
+        const auto t = scheme_wall_pair<Real, D>(k, F, r2, vr, gr, rho_i, pr_i, c_i);
+        for (int d = 0; d < D; ++d) acc[d] += t.s * rij[d] + t.lam * Real(v_i[d]);
+        drho += t.drho;
+        max_mu = gmax(max_mu, t.abs_mu);
+      }
+  }
+  SchemeForce<Real, D> out;
+  out.dt = scheme_finish<Real, D>(k, acc, c_i, max_mu);
+  out.a = acc;
+  out.drho = drho;
+  return out;
+}
+
+}  // namespace gridsph

@@ -1,0 +1,88 @@
+#pragma once
+// The CUDA backend's kernels for the configurable scheme ([scheme], docs/physics.md): one thread
+// per particle, each calling the shared per-particle physics of core/physics (scheme_gather.hpp,
+// integrate.hpp), what the CPU backend's sweep is tested against. K is the kernel type: the host
+// picks the instance with with_kernel (core/physics/kernel_list.hpp).
+#include <cuda_runtime.h>
+
+#include <cstdint>
+
+#include "core/hd.hpp"
+#include "core/integrate.hpp"
+#include "core/physics/scheme_gather.hpp"
+#include "cuda/cuda_kernels.cuh"
+
+namespace gridsph::cuda_detail {
+namespace {  // each per-policy translation unit has its own copy
+
+// The density of the step's positions (summation with kernel K; a continuity density is already
+// there) and the EOS.
+template <class P, int D, class K>
+__global__ void __launch_bounds__(kBlockPair)
+    scheme_density_kernel(FluidView<P, D> f, CellTable fc, BoundaryView<P, D> b, CellTable bc, GridFrame<D> g,
+                          K kern, SchemeTerms<typename P::Real, D> k, bool summation) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= f.n) return;
+  const auto rho = summation ? density_of_with<P, D, K>(i, f, fc, b, bc, g, kern, k.mass) : f.rho[i];
+  f.rho[i] = rho;
+  f.p[i] = k.eos.pressure(rho);
+}
+
+// Momentum, viscosity, continuity and diffusion, gravity and the time-step bound.
+template <class P, int D, class K>
+__global__ void __launch_bounds__(kBlockPair)
+    scheme_force_kernel(FluidView<P, D> f, CellTable fc, BoundaryView<P, D> b, CellTable bc, GridFrame<D> g, K kern,
+                        SchemeTerms<typename P::Real, D> k, typename P::Real* drho, int* bad) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= f.n) return;
+  const auto r = scheme_force_of<P, D, K>(i, f, fc, b, bc, g, kern, k);
+  bool ok = gisfinite(double(r.dt)) && gisfinite(double(f.rho[i])) && gisfinite(double(r.drho));
+  for (int d = 0; d < D; ++d) {
+    f.a[d][i] = r.a[d];
+    ok = ok && gisfinite(double(r.a[d]));
+  }
+  drho[i] = r.drho;
+  f.dtc[i] = r.dt;
+  if (!ok) atomicAdd(bad, 1);
+}
+
+// Leapfrog's second half kick and drift, and a continuity density's rho += dt drho/dt.
+template <class P, int D>
+__global__ void scheme_leapfrog_kernel(FluidView<P, D> f, const typename P::Real* drho, double dt, GridFrame<D> g) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= f.n) return;
+  kick_drift<P, D>(i, f, dt, g);
+  if (drho) f.rho[i] = f.rho[i] + typename P::Real(dt) * drho[i];
+}
+
+// The symplectic predictor and corrector (core/integrate.hpp); v_n: D pointers.
+template <class P, int D>
+struct VelArrays {
+  typename P::Vel* d[D];
+};
+
+template <class P, int D>
+__global__ void symplectic_predict_kernel(FluidView<P, D> f, VelArrays<P, D> v_n, typename P::Real* rho_n,
+                                          const typename P::Real* drho, double dt, GridFrame<D> g) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < f.n) symplectic_predict<P, D>(i, f, v_n.d, rho_n, drho, dt, g);
+}
+
+template <class P, int D>
+__global__ void symplectic_correct_kernel(FluidView<P, D> f, VelArrays<P, D> v_n, const typename P::Real* rho_n,
+                                          const typename P::Real* drho, double dt, GridFrame<D> g) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < f.n) symplectic_correct<P, D>(i, f, v_n.d, rho_n, drho, dt, g);
+}
+
+// dst[k] = src[perm[k]]: an array the field list's reorder does not carry (a continuity density,
+// a symplectic step's start values).
+template <class T>
+__global__ void gather_array_kernel(const T* __restrict__ src, T* __restrict__ dst, const int32_t* __restrict__ perm,
+                                    int n) {
+  const int k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k < n) dst[k] = src[perm[k]];
+}
+
+}  // namespace
+}  // namespace gridsph::cuda_detail
