@@ -72,11 +72,12 @@ const KeyTable<SchemeSpec>& scheme_key_table() {
             [](SchemeSpec& s, double v) { s.nu = v; }},
           K{"integrator", KeyKind::choice, {"leapfrog", "symplectic", "verlet"}, {"leapfrog", "symplectic"}, {},
             "the paper's kick-drift-kick leapfrog (Fig. 1), DualSPHysics' symplectic predictor-corrector, "
-            "or Verlet with an Euler step every `verlet_every` steps",
+            "or Verlet with an Euler step every `verlet_every` steps (not built yet: refused); a continuity "
+            "density needs `symplectic`",
             [](const SchemeSpec& s) { return ix(s.integrator); },
             [](SchemeSpec& s, double v) { s.integrator = as<IntegratorKind>(v); }},
           K{"verlet_every", KeyKind::integer, {}, {"40"}, at_least(1),
-            "Verlet: an Euler step every N steps",
+            "Verlet (not built yet): an Euler step every N steps",
             [](const SchemeSpec& s) { return double(s.verlet_every); },
             [](SchemeSpec& s, double v) { s.verlet_every = int(v); }},
           K{"time_step", KeyKind::choice, {"monaghan", "dualsphysics"}, {"monaghan", "dualsphysics"}, {},

@@ -7,6 +7,17 @@
 #define GRIDSPH_HD inline
 #endif
 
+// GRIDSPH_HD, and inlined on the host too whatever the compiler's size limits: for per-pair
+// functions called from the CPU's SIMD lane loops, where one call left out of line keeps the
+// whole loop scalar (measured: the configurable scheme's sweep ran at a third of its speed).
+#if defined(__CUDACC__)
+#define GRIDSPH_HD_INLINE GRIDSPH_HD
+#define GRIDSPH_LANE_INLINE
+#else
+#define GRIDSPH_HD_INLINE inline __attribute__((always_inline))
+#define GRIDSPH_LANE_INLINE __attribute__((always_inline))  // after a lambda's parameter list
+#endif
+
 // Before a GRIDSPH_HD template that calls a functor it is handed (the field-list visitors): with
 // a host-only functor, such as a host lambda, the instance is then host-only, as it is only ever
 // called from host code, instead of nvcc warning "calling a __host__ function from a __host__

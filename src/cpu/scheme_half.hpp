@@ -38,7 +38,7 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
   Real mine_rho[W] = {};
   Real mine_mu[W] = {};
   const Real fluid_reach2 = kern.support2, wall_reach2 = gmax(kern.support2, k.wall.r0sq);
-  auto near = [&](const auto& x, const auto& cell, int j, Real reach2) {
+  auto near = [&](const auto& x, const auto& cell, int j, Real reach2) GRIDSPH_LANE_INLINE {
     const auto rij = P::pair_vector(pos_i, P::template load<D>(x, cell, j), g);
     return dot(rij, rij) < reach2;
   };
@@ -47,8 +47,8 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
     for (int d = 0; d < D; ++d) acc_j[d] = out.acc[d].target(next_layer);
     Real* const rho_j_out = out.drho.target(next_layer);
     Real* const mu_j_out = out.mu.target(next_layer);
-    for_row_chunks_near<W>(jb, je, f.n, [&](int, int j) { return near(f.x, f.cell, j, fluid_reach2); },
-                           [&](int l, int j, bool valid) {
+    for_row_chunks_near<W>(jb, je, f.n, [&](int, int j) GRIDSPH_LANE_INLINE { return near(f.x, f.cell, j, fluid_reach2); },
+                           [&](int l, int j, bool valid) GRIDSPH_LANE_INLINE {
       const auto rij = P::pair_vector(pos_i, P::template load<D>(f.x, f.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       Real vij[D];
@@ -75,8 +75,8 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
   for (int r = 0; r < rows.rest.count; ++r) fluid(rows.rest.begin[r], rows.rest.end[r], rows.rest.next_layer[r]);
   for (int r = 0; r < rows.wall.count; ++r)
     for_row_chunks_near<W>(rows.wall.begin[r], rows.wall.end[r], b.n,
-                           [&](int, int j) { return near(b.x, b.cell, j, wall_reach2); },
-                           [&](int l, int j, bool valid) {
+                           [&](int, int j) GRIDSPH_LANE_INLINE { return near(b.x, b.cell, j, wall_reach2); },
+                           [&](int l, int j, bool valid) GRIDSPH_LANE_INLINE {
       const auto rij = P::pair_vector(pos_i, P::template load<D>(b.x, b.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       Real vr = Real(0), gr = Real(0);

@@ -398,7 +398,8 @@ TEST(SchemeCase, ProgramExitsWith2) {
   };
   const std::vector<Bad> bad = {
       {"--set scheme.kernel=quintc", "scheme.kernel = \"quintc\""},
-      {"--set scheme.preset=modern --set run.backend=cuda", "run.backend = \"cuda\""},
+      {"--set scheme.preset=modern --set scheme.integrator=leapfrog", "scheme.integrator = \"leapfrog\""},
+      {"--set scheme.integrator=verlet", "scheme.integrator = \"verlet\""},
       {"--set scheme.diffusion=fourtakas", "scheme.diffusion = \"fourtakas\""},
       {"--set scheme.nu=0", "scheme.nu = 0"},
       {"--set scheme.verlet_every=0", "scheme.verlet_every = 0"},

@@ -157,3 +157,4 @@ static std::vector<Combo> cpu_only(const std::vector<Combo>& all) {
 
 INSTANTIATE_TEST_SUITE_P(Cpu, MartinMoyceModern, ::testing::ValuesIn(cpu_only(backend_combos({"double", "grid"}))),
                          combo_name);
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(MartinMoyceModern);  // the emulated device's program has no cpu

@@ -28,21 +28,21 @@ struct QuinticSpline {
     k.support2 = T(9.0 * h * h);
     return k;
   }
-  GRIDSPH_HD static T pow5(T x) {
+  GRIDSPH_HD_INLINE static T pow5(T x) {
     const T x2 = x * x;
     return x2 * x2 * x;
   }
-  GRIDSPH_HD static T pow4(T x) {
+  GRIDSPH_HD_INLINE static T pow4(T x) {
     const T x2 = x * x;
     return x2 * x2;
   }
-  GRIDSPH_HD T w(T r2) const {
+  GRIDSPH_HD_INLINE T w(T r2) const {
     const T q = gsqrt(r2) * inv_h;
     const T a = gmax(T(3) - q, T(0)), b = gmax(T(2) - q, T(0)), c = gmax(T(1) - q, T(0));
     const T v = cn * (pow5(a) - T(6) * pow5(b) + T(15) * pow5(c));
     return r2 < support2 ? v : T(0);  // exactly 0 outside (the root may round q below 3 there)
   }
-  GRIDSPH_HD T grad_factor(T r2) const {
+  GRIDSPH_HD_INLINE T grad_factor(T r2) const {
     const T q = gsqrt(r2) * inv_h;
     const T inner = T(-120) + T(120) * q * q - T(50) * q * q * q;  // q < 1, already divided by q
     const T qs = q > T(1) ? q : T(1);                              // guard the unused branches' division

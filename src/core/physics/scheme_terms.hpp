@@ -80,7 +80,7 @@ struct SchemeTerms {
     return s;
   }
 
-  GRIDSPH_HD T hydrostatic(T x) const { return (hyd1 + hyd2 * x) * x; }
+  GRIDSPH_HD_INLINE T hydrostatic(T x) const { return (hyd1 + hyd2 * x) * x; }
 };
 
 // What one pair gives: s (acceleration of i: s r_ij + lam v_ij; of j: the negatives), drho (to
@@ -94,7 +94,7 @@ struct SchemePair {
 // x = hyd . r_ij; rho, 1/rho, pr = p/rho^2, c of both. The terms that are off (zero coefficient)
 // are skipped: the branch is the same for every pair of a run.
 template <class T, int D>
-GRIDSPH_HD SchemePair<T> scheme_fluid_pair(const SchemeTerms<T, D>& k, T F, T r2, T vr, T x, T rho_i, T inv_rho_i,
+GRIDSPH_HD_INLINE SchemePair<T> scheme_fluid_pair(const SchemeTerms<T, D>& k, T F, T r2, T vr, T x, T rho_i, T inv_rho_i,
                                            T pr_i, T c_i, T rho_j, T inv_rho_j, T pr_j, T c_j) {
   SchemePair<T> o;
   const T mu = k.visc.mu(vr, r2);
@@ -115,7 +115,7 @@ GRIDSPH_HD SchemePair<T> scheme_fluid_pair(const SchemeTerms<T, D>& k, T F, T r2
 // One wall pair (the wall particle mirrors i and is at rest): vr = v_i . r_ij, gr = g . r_ij.
 // Only s, lam (times v_i), drho and abs_mu are set.
 template <class T, int D>
-GRIDSPH_HD SchemePair<T> scheme_wall_pair(const SchemeTerms<T, D>& k, T F, T r2, T vr, T gr, T rho_i, T pr_i,
+GRIDSPH_HD_INLINE SchemePair<T> scheme_wall_pair(const SchemeTerms<T, D>& k, T F, T r2, T vr, T gr, T rho_i, T pr_i,
                                           T c_i) {
   SchemePair<T> o;
   const T mu = k.visc.mu(vr, r2);

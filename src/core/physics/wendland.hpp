@@ -38,7 +38,7 @@ struct WendlandC2 {
     k.support2 = T(4.0 * h * h);
     return k;
   }
-  GRIDSPH_HD T w(T r2) const {
+  GRIDSPH_HD_INLINE T w(T r2) const {
     const T q = gsqrt(r2) * inv_h;
     const T s = gmax(T(1) - T(0.5) * q, T(0));
     const T s2 = s * s;
@@ -48,7 +48,7 @@ struct WendlandC2 {
     return r2 < support2 ? v : T(0);  // exactly 0 outside (the root may round q below 2 there)
   }
   // dW/dq = -5 a q s^3 (2D, 3D), -3 a q s^2 (1D); F = (dW/dq) / (h^2 q).
-  GRIDSPH_HD T grad_factor(T r2) const {
+  GRIDSPH_HD_INLINE T grad_factor(T r2) const {
     const T q = gsqrt(r2) * inv_h;
     const T s = gmax(T(1) - T(0.5) * q, T(0));
     T v;
@@ -76,7 +76,7 @@ struct WendlandC4 {
     k.support2 = T(4.0 * h * h);
     return k;
   }
-  GRIDSPH_HD T w(T r2) const {
+  GRIDSPH_HD_INLINE T w(T r2) const {
     const T q = gsqrt(r2) * inv_h;
     const T s = gmax(T(1) - T(0.5) * q, T(0));
     const T s2 = s * s;
@@ -86,7 +86,7 @@ struct WendlandC4 {
     return r2 < support2 ? v : T(0);
   }
   // dW/dq = -(14/3) a q s^5 (1 + 2.5 q) (2D, 3D), -3.5 a q s^4 (1 + 2 q) (1D).
-  GRIDSPH_HD T grad_factor(T r2) const {
+  GRIDSPH_HD_INLINE T grad_factor(T r2) const {
     const T q = gsqrt(r2) * inv_h;
     const T s = gmax(T(1) - T(0.5) * q, T(0));
     const T s2 = s * s;
