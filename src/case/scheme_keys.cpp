@@ -72,12 +72,12 @@ const KeyTable<SchemeSpec>& scheme_key_table() {
             [](SchemeSpec& s, double v) { s.nu = v; }},
           K{"integrator", KeyKind::choice, {"leapfrog", "symplectic", "verlet"}, {"leapfrog", "symplectic"}, {},
             "the paper's kick-drift-kick leapfrog (Fig. 1), DualSPHysics' symplectic predictor-corrector, "
-            "or Verlet with an Euler step every `verlet_every` steps (not built yet: refused); a continuity "
-            "density needs `symplectic`",
+            "or DualSPHysics' Verlet with an Euler step every `verlet_every` steps; a continuity density needs "
+            "`symplectic` or `verlet`",
             [](const SchemeSpec& s) { return ix(s.integrator); },
             [](SchemeSpec& s, double v) { s.integrator = as<IntegratorKind>(v); }},
           K{"verlet_every", KeyKind::integer, {}, {"40"}, at_least(1),
-            "Verlet (not built yet): an Euler step every N steps",
+            "Verlet: an Euler step every N steps",
             [](const SchemeSpec& s) { return double(s.verlet_every); },
             [](SchemeSpec& s, double v) { s.verlet_every = int(v); }},
           K{"time_step", KeyKind::choice, {"monaghan", "dualsphysics"}, {"monaghan", "dualsphysics"}, {},
@@ -112,14 +112,7 @@ SchemeSpec read_scheme(const toml::table* t, const TomlContext& ctx) {
                                 "set scheme.diffusion = \"none\"",
              t);
   }
-  // What is not built (said here, with the reason, rather than run badly).
-  if (s.integrator == IntegratorKind::verlet) {
-    const toml::node* n = t ? t->get("integrator") : nullptr;
-    ctx.fail(n, "scheme.integrator",
-             "\"verlet\" is not built yet (it needs the previous step's velocity and density saved with every "
-             "particle); use \"symplectic\" or \"leapfrog\"",
-             t);
-  }
+  // What is not offered (said here, with the reason, rather than run badly).
   if (s.density == DensityKind::continuity && s.integrator == IntegratorKind::leapfrog) {
     const toml::node* n = t ? t->get("integrator") : nullptr;
     if (!n) n = t ? t->get("density") : nullptr;
@@ -127,7 +120,7 @@ SchemeSpec read_scheme(const toml::table* t, const TomlContext& ctx) {
              "scheme.density = \"continuity\" with scheme.integrator = \"leapfrog\" is not offered: the paper's "
              "leapfrog updates the density with the velocity of the step's start, half a step behind the positions, "
              "and still water then grows unstable (measured: 7 m/s after 0.45 s in a 0.1 m tank, docs/physics.md); "
-             "use scheme.integrator = \"symplectic\"",
+             "use scheme.integrator = \"symplectic\" or \"verlet\"",
              t);
   }
   return s;

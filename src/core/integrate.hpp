@@ -77,3 +77,36 @@ GRIDSPH_HD void symplectic_correct(int i, const FluidView<P, D>& f, typename P::
 }
 
 }  // namespace gridsph
+
+namespace gridsph {
+
+// DualSPHysics' Verlet scheme, per particle (one force evaluation per step): with the previous
+// step's velocity and density in v_old and rho_old,
+//   x^(n+1)   = x^n + dt v^n + dt^2/2 a^n
+//   v^(n+1)   = v^(n-1) + 2 dt a^n,       rho^(n+1) = rho^(n-1) + 2 dt drho^n
+// and, on an Euler step (every verlet_every steps, and the first), v^(n+1) = v^n + dt a^n,
+// rho^(n+1) = rho^n + dt drho^n, which brings the two interleaved sequences back together.
+// Afterwards v_old, rho_old hold step n's values.
+template <class P, int D>
+GRIDSPH_HD void verlet_step(int i, const FluidView<P, D>& f, typename P::Vel* const* v_old, typename P::Real* rho_old,
+                            const typename P::Real* drho, double dt, bool euler, const GridFrame<D>& g) {
+  using Vel = typename P::Vel;
+  using Real = typename P::Real;
+  Vec<D, Vel> drift;
+  for (int d = 0; d < D; ++d) {
+    const Vel v = f.v[d][i], a = Vel(f.a[d][i]);
+    drift[d] = v + Vel(0.5 * dt) * a;  // x += dt (v + dt/2 a)
+    f.v[d][i] = euler ? v + Vel(dt) * a : v_old[d][i] + Vel(2 * dt) * a;
+    v_old[d][i] = v;
+  }
+  if (drho) {
+    const Real rho = f.rho[i];
+    f.rho[i] = euler ? rho + Real(dt) * drho[i] : rho_old[i] + Real(2 * dt) * drho[i];
+    rho_old[i] = rho;
+  }
+  auto pos = P::template load<D>(f.x, f.cell, i);
+  P::advance(pos, drift, dt, g);
+  P::template store<D>(f.x, f.cell, i, pos);
+}
+
+}  // namespace gridsph

@@ -41,8 +41,11 @@ class CpuSolver final : public SolverBase<P, D> {
     if (!paper_ && this->decomposed())
       throw std::invalid_argument("a scheme other than the paper's runs in one process only for now "
                                   "(decomposed runs: [scheme] preset = \"paper\")");
-    if (!paper_ && phys_.integrator == IntegratorKind::verlet)
-      throw std::invalid_argument("scheme.integrator = \"verlet\" is not built yet: use leapfrog or symplectic");
+    if (verlet()) {  // the previous step's values start as the initial ones (the first step is an Euler step)
+      const auto f = hp_.fluid_view();
+      rho_n_.assign(f.rho, f.rho + f.n);
+      for (int d = 0; d < D; ++d) v_n_[d].assign(f.v[d], f.v[d] + f.n);
+    }
   }
 
   std::string backend() const override { return "cpu"; }
@@ -74,7 +77,7 @@ class CpuSolver final : public SolverBase<P, D> {
     const bool carry_rho = continuity();
     if (carry_rho) shadow_.rho.resize(size_t(n));
     Real* const rho_to = carry_rho ? shadow_.rho.data() : nullptr;
-    const bool carry_start = mid_step_;
+    const bool carry_start = mid_step_ || verlet();
     if (carry_start) {
       rho_n_tmp_.resize(size_t(n));
       for (int d = 0; d < D; ++d) v_n_tmp_[d].resize(size_t(n));
@@ -225,6 +228,25 @@ class CpuSolver final : public SolverBase<P, D> {
 
   // ---- the configurable scheme ([scheme], core/physics/scheme_terms.hpp) ---------------------
   bool continuity() const { return phys_.density == DensityKind::continuity; }
+  bool verlet() const { return !paper_ && phys_.integrator == IntegratorKind::verlet; }
+
+  // Verlet's previous-step velocity and density, and its step count, in the checkpoint.
+  void save_extra(std::ostream& out) const override {
+    if (!verlet()) return;
+    for (int d = 0; d < D; ++d) this->put_array(out, v_n_[d].data(), v_n_[d].size());
+    this->put_array(out, rho_n_.data(), rho_n_.size());
+    const uint64_t count = verlet_count_;
+    this->put_array(out, &count, 1);
+  }
+  void load_extra(std::istream& in) override {
+    if (!verlet()) return;
+    const size_t n = hp_.nf();
+    for (int d = 0; d < D; ++d) this->get_array(in, v_n_[d], n, "verlet v_old");
+    this->get_array(in, rho_n_, n, "verlet rho_old");
+    std::vector<uint64_t> count;
+    this->get_array(in, count, 1, "verlet step");
+    verlet_count_ = count[0];
+  }
 
   // The density of the step's positions (summation with the scheme's kernel; a continuity
   // density is already there), the EOS, and leapfrog's first half kick; the accumulators of the
@@ -327,6 +349,16 @@ class CpuSolver final : public SolverBase<P, D> {
         kick_drift<P, D>(i, f, dt, g);
         if (drho) f.rho[i] = f.rho[i] + Real(dt) * drho[i];
       });
+      return;
+    }
+    if (verlet()) {
+      const auto f = hp_.fluid_view();
+      Vel* vo[D];
+      for (int d = 0; d < D; ++d) vo[d] = v_n_[d].data();
+      Real* const ro = rho_n_.data();
+      const bool euler = verlet_count_ % uint64_t(std::max(phys_.verlet_every, 1)) == 0;
+      for_each_particle([&](int i) { verlet_step<P, D>(i, f, vo, ro, drho, dt, euler, g); });
+      ++verlet_count_;
       return;
     }
     {
@@ -465,8 +497,11 @@ class CpuSolver final : public SolverBase<P, D> {
   std::vector<Real> drho_, drho_prev_;  // drho/dt (own layer; from the previous layer)
   std::vector<Real> inv_rho_;           // 1 / rho of each fluid particle, this step
   bool mid_step_ = false;               // between a symplectic predictor and corrector
-  std::vector<Real> rho_n_, rho_n_tmp_;  // a symplectic step's start density (and its reorder copy)
-  std::vector<Vel> v_n_[D], v_n_tmp_[D];  // and start velocity
+  uint64_t verlet_count_ = 0;           // Verlet steps done (an Euler step every verlet_every)
+  // A symplectic step's start density and velocity, or Verlet's previous-step ones (and their
+  // reorder copies).
+  std::vector<Real> rho_n_, rho_n_tmp_;
+  std::vector<Vel> v_n_[D], v_n_tmp_[D];
 };
 
 template <class P>

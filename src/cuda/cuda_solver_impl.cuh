@@ -112,8 +112,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     if (!paper_ && this->decomposed())
       throw std::invalid_argument("a scheme other than the paper's runs in one process only for now "
                                   "(decomposed runs: [scheme] preset = \"paper\")");
-    if (!paper_ && phys_.integrator == IntegratorKind::verlet)
-      throw std::invalid_argument("scheme.integrator = \"verlet\" is not built yet: use leapfrog or symplectic");
+
     // Sort keys (bin, id): the bins 0 .. ncells (ncells: removed) above the ids' bits.
     id_bits_ = bits_for(hp_.n_fluid_initial > 0 ? hp_.n_fluid_initial - 1 : 0);
     key_bits_ = id_bits_ + bits_for(uint64_t(ncells_));
@@ -126,6 +125,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     selected_.resize(1);
     reserve(std::max<size_t>(hp_.nf(), 1));
     push();
+    if (verlet()) copy_to_old();  // the previous step's values start as the initial ones
   }
 
   ~CudaSolver() override {
@@ -235,7 +235,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       launch("gather_rho", gather_array_kernel<Real>, blocks_for(keep, kBlock), kBlock, stream,
              static_cast<const Real*>(f_.rho.data()), scratch_.rho.data(), perm, keep);
     }
-    if (keep > 0 && mid_step_) {  // a symplectic step's start values
+    if (keep > 0 && (mid_step_ || verlet())) {  // a symplectic step's start values, Verlet's previous ones
       launch("gather_rho_n", gather_array_kernel<Real>, blocks_for(keep, kBlock), kBlock, stream,
              static_cast<const Real*>(rho_n_.data()), rho_tmp_.data(), perm, keep);
       for (int d = 0; d < D; ++d)
@@ -244,7 +244,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     }
     f_.swap_fields(scratch_, kPermuted);
     if (continuity()) f_.rho.swap(scratch_.rho);
-    if (mid_step_) {
+    if (mid_step_ || verlet()) {
       rho_n_.swap(rho_tmp_);
       for (int d = 0; d < D; ++d) v_n_[d].swap(v_tmp_[d]);
     }
@@ -312,6 +312,49 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
 
   // ---- the configurable scheme (as CpuSolver::scheme_integrate) --------------------------------
   bool continuity() const { return phys_.density == DensityKind::continuity; }
+  bool verlet() const { return !paper_ && phys_.integrator == IntegratorKind::verlet; }
+  void copy_to_old() {
+    const size_t n = size_t(n_);
+    if (n == 0) return;
+    GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(rho_n_.data(), f_.rho.data(), n * sizeof(Real), cudaMemcpyDeviceToDevice, stream));
+    for (int d = 0; d < D; ++d)
+      GRIDSPH_CUDA_CHECK(
+          cudaMemcpyAsync(v_n_[d].data(), f_.v[d].data(), n * sizeof(Vel), cudaMemcpyDeviceToDevice, stream));
+  }
+  // Verlet's previous-step velocity and density and its step count in the checkpoint (as the CPU's).
+  void save_extra(std::ostream& out) const override {
+    if (!verlet()) return;
+    const size_t n = size_t(n_);
+    std::vector<Vel> v;
+    std::vector<Real> r;
+    for (int d = 0; d < D; ++d) {
+      download(v, v_n_[d], n, stream);
+      GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+      this->put_array(out, v.data(), n);
+    }
+    download(r, rho_n_, n, stream);
+    GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+    this->put_array(out, r.data(), n);
+    const uint64_t count = verlet_count_;
+    this->put_array(out, &count, 1);
+  }
+  void load_extra(std::istream& in) override {
+    if (!verlet()) return;
+    const size_t n = size_t(n_);
+    std::vector<Vel> v;
+    std::vector<Real> r;
+    for (int d = 0; d < D; ++d) {
+      this->get_array(in, v, n, "verlet v_old");
+      upload(v_n_[d], v, stream);
+      GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+    }
+    this->get_array(in, r, n, "verlet rho_old");
+    upload(rho_n_, r, stream);
+    std::vector<uint64_t> count;
+    this->get_array(in, count, 1, "verlet step");
+    verlet_count_ = count[0];
+    GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+  }
   VelArrays<P, D> v_n() const {
     VelArrays<P, D> v;
     for (int d = 0; d < D; ++d) v.d[d] = v_n_[d].data();
@@ -323,6 +366,14 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       if (n_ > 0)
         launch("scheme_leapfrog", scheme_leapfrog_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
                static_cast<const Real*>(drho), dt, g_);
+      return;
+    }
+    if (verlet()) {
+      const bool euler = verlet_count_ % uint64_t(std::max(phys_.verlet_every, 1)) == 0;
+      if (n_ > 0)
+        launch("verlet", verlet_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(), v_n(), rho_n_.data(),
+               static_cast<const Real*>(drho), dt, euler, g_);
+      ++verlet_count_;
       return;
     }
     if (n_ > 0)
@@ -542,6 +593,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   PhysicsParams phys_;
   SchemeTerms<Real, D> st_;
   bool mid_step_ = false;                  // between a symplectic predictor and corrector
+  uint64_t verlet_count_ = 0;              // Verlet steps done (an Euler step every verlet_every)
   DeviceBuffer<Real> drho_, rho_n_, rho_tmp_;  // drho/dt; a symplectic step's start density, its reorder copy
   DeviceBuffer<Vel> v_n_[D], v_tmp_[D];        // and start velocity
   std::unique_ptr<CudaFrameSource<P, D>> frames_;  // last: it goes first

@@ -100,6 +100,7 @@ class SolverBase : public Solver, public HaloStore {
     pull(kSaved | kSnapshot);
     if (!decomposed()) {
       hp_.save(out);
+      save_extra(out);
       return;
     }
     std::vector<int32_t> fluid, boundary;
@@ -134,6 +135,7 @@ class SolverBase : public Solver, public HaloStore {
       throw std::runtime_error(fmt::format("checkpoint: {} boundary particles where the case has {}", hp_.nb(), nb_case));
     hp_.sort_boundary(g_, bstart_, decomposed_);
     push();
+    load_extra(in);
   }
 
   // A decomposed run moved this process's block: the new cells, the boundary particles in them.
@@ -174,6 +176,32 @@ class SolverBase : public Solver, public HaloStore {
   virtual double scratch_bytes() const = 0;
   // After regrid: the cell tables and the boundary particles on the backend's side.
   virtual void regridded() = 0;
+  // State beyond the field list (the Verlet scheme's previous-step velocity and density), in the
+  // fluid particles' order, as arrays of the checkpoint's own layout after hp_'s; none by default,
+  // so a checkpoint of the paper's scheme is what it always was. Single process only.
+  virtual void save_extra(std::ostream&) const {}
+  virtual void load_extra(std::istream&) {}
+  // Writes / reads one array of that layout (count, value size, values).
+  template <class T>
+  static void put_array(std::ostream& o, const T* data, size_t n) {
+    const uint64_t count = n;
+    const uint32_t size = sizeof(T);
+    o.write(reinterpret_cast<const char*>(&count), sizeof count);
+    o.write(reinterpret_cast<const char*>(&size), sizeof size);
+    o.write(reinterpret_cast<const char*>(data), std::streamsize(n * sizeof(T)));
+  }
+  template <class T>
+  static void get_array(std::istream& in, std::vector<T>& v, size_t want, const char* name) {
+    uint64_t count = 0;
+    uint32_t size = 0;
+    in.read(reinterpret_cast<char*>(&count), sizeof count);
+    in.read(reinterpret_cast<char*>(&size), sizeof size);
+    if (!in || count != want || size != sizeof(T))
+      throw std::runtime_error(fmt::format("checkpoint: the array '{}' is missing or has the wrong length", name));
+    v.resize(want);
+    in.read(reinterpret_cast<char*>(v.data()), std::streamsize(want * sizeof(T)));
+    if (!in) throw std::runtime_error(fmt::format("checkpoint: the array '{}' is truncated", name));
+  }
 
   // A process of a decomposed run: its cells are not all there is.
   bool decomposed() const { return decomposed_; }

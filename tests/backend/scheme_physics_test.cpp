@@ -126,6 +126,7 @@ TEST(SchemeOptions, EveryOptionIsThreadCountIndependentAndResumesBitForBit) {
       "preset = \"modern\"\ndiffusion = \"molteni\"",
       "preset = \"modern\"\nviscosity = \"laminar\"\nnu = 1e-4",
       "preset = \"modern\"\ntime_step = \"monaghan\"",
+      "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",  // resumed between two Euler steps
       "kernel = \"wendland_c2\"",                               // the paper's scheme with another kernel
       "kernel = \"quintic\"\nintegrator = \"symplectic\"",  // summation density, symplectic
       "preset = \"modern\"\ndensity = \"summation\"\ndiffusion = \"none\"",
@@ -201,6 +202,7 @@ const std::vector<std::string>& cuda_options() {
       "preset = \"modern\"\nkernel = \"quintic\"",
       "preset = \"modern\"\ndiffusion = \"molteni\"",
       "preset = \"modern\"\nviscosity = \"laminar\"\nnu = 1e-4",
+      "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",
       "kernel = \"wendland_c2\"",  // summation density, leapfrog
   };
   return o;
@@ -238,7 +240,9 @@ TEST_P(SchemeOnCuda, MatchesTheCpuUnderEveryOption) {
 // continuity density travels in the checkpoint), and a repeated run gives the same bits.
 TEST_P(SchemeOnCuda, ResumesBitForBit) {
   const Combo c = GetParam();
-  const SolverSetup s = dam_break_with("preset = \"modern\"");
+  for (const char* scheme : {"preset = \"modern\"", "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7"}) {
+  SCOPED_TRACE(scheme);
+  const SolverSetup s = dam_break_with(scheme);
   auto run = [&](Solver& solver, int steps) {
     for (int k = 0; k < steps; ++k) {
       solver.begin_step(5e-5);
@@ -259,6 +263,7 @@ TEST_P(SchemeOnCuda, ResumesBitForBit) {
   EXPECT_EQ(a.pos, b.pos);
   EXPECT_EQ(a.vel, b.vel);
   EXPECT_EQ(a.rho, b.rho);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Device, SchemeOnCuda, ::testing::ValuesIn(cuda_combos(all_modes())), combo_name);

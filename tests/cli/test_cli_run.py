@@ -93,6 +93,24 @@ def test_resume_after_max_steps_is_bit_identical():
         compare_runs(ref_p, part)
 
 
+def test_modern_scheme_resume_after_max_steps_is_bit_identical():
+    """The modern scheme (continuity density, symplectic) through the program: case.toml keeps the
+    [scheme] table, and a run stopped and resumed gives the same bytes as one run straight."""
+    modern = SHORT + ["--set", "scheme.preset=modern"]
+    for prec in ("double", "grid"):
+        ref_p = os.path.join(TMP, "modern_ref_" + prec)
+        assert run(["run", "--out", ref_p, "--precision", prec] + modern).returncode == 0
+        info = json.load(open(os.path.join(ref_p, "run.json")))
+        assert info["scheme"].startswith("modern: wendland_c2, continuity + fourtakas"), info["scheme"]
+        assert 'preset = "modern"' in open(os.path.join(ref_p, "case.toml")).read()
+        part = os.path.join(TMP, "modern_part_" + prec)
+        r = run(["run", "--out", part, "--precision", prec, "--max-steps", "211"] + modern)
+        assert r.returncode == 130, (r.returncode, r.stderr)
+        r = run(["run", "--resume", part, "--quiet"])
+        assert r.returncode == 0, r.stderr
+        compare_runs(ref_p, part)
+
+
 def test_sigint_then_resume_is_bit_identical():
     ref = os.path.join(TMP, "ref_sig")
     assert run(["run", "--out", ref] + SHORT).returncode == 0
