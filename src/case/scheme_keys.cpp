@@ -72,8 +72,8 @@ const KeyTable<SchemeSpec>& scheme_key_table() {
             [](SchemeSpec& s, double v) { s.nu = v; }},
           K{"integrator", KeyKind::choice, {"leapfrog", "symplectic", "verlet"}, {"leapfrog", "symplectic"}, {},
             "the paper's kick-drift-kick leapfrog (Fig. 1), DualSPHysics' symplectic predictor-corrector, "
-            "or DualSPHysics' Verlet with an Euler step every `verlet_every` steps; a continuity density needs "
-            "`symplectic` or `verlet`",
+            "or DualSPHysics' Verlet with an Euler step every `verlet_every` steps (a continuity density is "
+            "kicked as the velocity under leapfrog: stable, but noisier than under the other two)",
             [](const SchemeSpec& s) { return ix(s.integrator); },
             [](SchemeSpec& s, double v) { s.integrator = as<IntegratorKind>(v); }},
           K{"verlet_every", KeyKind::integer, {}, {"40"}, at_least(1),
@@ -110,17 +110,6 @@ SchemeSpec read_scheme(const toml::table* t, const TomlContext& ctx) {
                           : "scheme.density = \"summation\" cannot have the density diffusion scheme.diffusion = " +
                                 diffusion + " (of the preset; the term is added to the continuity equation); "
                                 "set scheme.diffusion = \"none\"",
-             t);
-  }
-  // What is not offered (said here, with the reason, rather than run badly).
-  if (s.density == DensityKind::continuity && s.integrator == IntegratorKind::leapfrog) {
-    const toml::node* n = t ? t->get("integrator") : nullptr;
-    if (!n) n = t ? t->get("density") : nullptr;
-    ctx.fail(n, t && t->get("integrator") ? "scheme.integrator" : "scheme.density",
-             "scheme.density = \"continuity\" with scheme.integrator = \"leapfrog\" is not offered: the paper's "
-             "leapfrog updates the density with the velocity of the step's start, half a step behind the positions, "
-             "and still water then grows unstable (measured: 7 m/s after 0.45 s in a 0.1 m tank, docs/physics.md); "
-             "use scheme.integrator = \"symplectic\" or \"verlet\"",
              t);
   }
   return s;

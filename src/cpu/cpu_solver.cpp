@@ -41,6 +41,7 @@ class CpuSolver final : public SolverBase<P, D> {
     if (!paper_ && this->decomposed())
       throw std::invalid_argument("a scheme other than the paper's runs in one process only for now "
                                   "(decomposed runs: [scheme] preset = \"paper\")");
+    if (leapfrog_continuity()) rho_n_.assign(size_t(hp_.nf()), Real(0));  // no drho/dt before the first step
     if (verlet()) {  // the previous step's values start as the initial ones (the first step is an Euler step)
       const auto f = hp_.fluid_view();
       rho_n_.assign(f.rho, f.rho + f.n);
@@ -78,8 +79,9 @@ class CpuSolver final : public SolverBase<P, D> {
     if (carry_rho) shadow_.rho.resize(size_t(n));
     Real* const rho_to = carry_rho ? shadow_.rho.data() : nullptr;
     const bool carry_start = mid_step_ || verlet();
+    const bool carry_drho = leapfrog_continuity();  // rho_n_ holds the last drho/dt there
+    if (carry_start || carry_drho) rho_n_tmp_.resize(size_t(n));
     if (carry_start) {
-      rho_n_tmp_.resize(size_t(n));
       for (int d = 0; d < D; ++d) v_n_tmp_[d].resize(size_t(n));
     }
     const int32_t* const perm = perm_.data();
@@ -98,16 +100,16 @@ class CpuSolver final : public SolverBase<P, D> {
         if (carry_rho) rho_to[k] = f.rho[i];
         else f.rho[k] = Real(0);  // not carried: the density sums accumulate from zero
         rho_prev[k] = Real(0);
+        if (carry_start || carry_drho) rho_n_tmp_[size_t(k)] = rho_n_[size_t(i)];
         if (carry_start) {
-          rho_n_tmp_[size_t(k)] = rho_n_[size_t(i)];
           for (int d = 0; d < D; ++d) v_n_tmp_[d][size_t(k)] = v_n_[d][size_t(i)];
         }
       }
     });
     hp_.f.swap_fields(shadow_, kPermuted);
     if (carry_rho) hp_.f.rho.swap(shadow_.rho);
+    if (carry_start || carry_drho) rho_n_.swap(rho_n_tmp_);
     if (carry_start) {
-      rho_n_.swap(rho_n_tmp_);
       for (int d = 0; d < D; ++d) v_n_[d].swap(v_n_tmp_[d]);
     }
     if (n < f.n) resize_fields(hp_.f, size_t(n));  // the removed particles' slots
@@ -229,9 +231,13 @@ class CpuSolver final : public SolverBase<P, D> {
   // ---- the configurable scheme ([scheme], core/physics/scheme_terms.hpp) ---------------------
   bool continuity() const { return phys_.density == DensityKind::continuity; }
   bool verlet() const { return !paper_ && phys_.integrator == IntegratorKind::verlet; }
+  bool leapfrog_continuity() const {
+    return !paper_ && phys_.integrator == IntegratorKind::leapfrog && continuity();
+  }
 
   // Verlet's previous-step velocity and density, and its step count, in the checkpoint.
   void save_extra(std::ostream& out) const override {
+    if (leapfrog_continuity()) this->put_array(out, rho_n_.data(), rho_n_.size());  // the last drho/dt
     if (!verlet()) return;
     for (int d = 0; d < D; ++d) this->put_array(out, v_n_[d].data(), v_n_[d].size());
     this->put_array(out, rho_n_.data(), rho_n_.size());
@@ -239,8 +245,9 @@ class CpuSolver final : public SolverBase<P, D> {
     this->put_array(out, &count, 1);
   }
   void load_extra(std::istream& in) override {
-    if (!verlet()) return;
     const size_t n = hp_.nf();
+    if (leapfrog_continuity()) this->get_array(in, rho_n_, n, "leapfrog drho");
+    if (!verlet()) return;
     for (int d = 0; d < D; ++d) this->get_array(in, v_n_[d], n, "verlet v_old");
     this->get_array(in, rho_n_, n, "verlet rho_old");
     std::vector<uint64_t> count;
@@ -270,7 +277,10 @@ class CpuSolver final : public SolverBase<P, D> {
       };
       auto finish = [&](int t) {
         for (int i = part_.first(t); i < part_.first(t + 1); ++i) {
-          const Real rho = continuity() ? f.rho[i] : st_.mass * (w0 + (f.rho[i] + rho_prev_[size_t(i)]));
+          // leapfrog with a continuity density: rho is kicked as v is, with the last drho/dt
+          const Real rho = !continuity() ? st_.mass * (w0 + (f.rho[i] + rho_prev_[size_t(i)]))
+                           : half_dt > 0 && leapfrog_continuity() ? f.rho[i] + Real(half_dt) * rho_n_[size_t(i)]
+                                                                 : f.rho[i];
           const Real p = st_.eos.pressure(rho);
           f.rho[i] = rho;
           f.p[i] = p;
@@ -336,7 +346,7 @@ class CpuSolver final : public SolverBase<P, D> {
     return out;
   }
 
-  // Leapfrog: the second half kick, the drift and (continuity) rho += dt drho/dt. Symplectic:
+  // Leapfrog: the second half kick, the drift and (continuity) the density's second half kick. Symplectic:
   // the predictor, a neighbour search and pair sweep at the half step, the corrector
   // (core/integrate.hpp). The search is redone because the cell table must hold every pair
   // within the support at the half-step positions (DualSPHysics keeps the step's cells instead).
@@ -345,9 +355,15 @@ class CpuSolver final : public SolverBase<P, D> {
     const Real* const drho = continuity() ? drho_.data() : nullptr;
     if (phys_.integrator == IntegratorKind::leapfrog) {
       const auto f = hp_.fluid_view();
+      // A continuity density is kicked as the velocity is: rho^(n+1/2) = rho^n + dt/2 drho^n here,
+      // and the next step's density pass completes it with the same drho^n (kept in rho_n_).
+      Real* const last = rho_n_.data();
       for_each_particle([&](int i) {
         kick_drift<P, D>(i, f, dt, g);
-        if (drho) f.rho[i] = f.rho[i] + Real(dt) * drho[i];
+        if (drho) {
+          f.rho[i] = f.rho[i] + Real(0.5 * dt) * drho[i];
+          last[i] = drho[i];
+        }
       });
       return;
     }

@@ -126,6 +126,8 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     reserve(std::max<size_t>(hp_.nf(), 1));
     push();
     if (verlet()) copy_to_old();  // the previous step's values start as the initial ones
+    if (leapfrog_continuity() && hp_.nf() > 0)  // no drho/dt before the first step
+      GRIDSPH_CUDA_CHECK(cudaMemsetAsync(rho_n_.data(), 0, hp_.nf() * sizeof(Real), stream));
   }
 
   ~CudaSolver() override {
@@ -235,17 +237,19 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       launch("gather_rho", gather_array_kernel<Real>, blocks_for(keep, kBlock), kBlock, stream,
              static_cast<const Real*>(f_.rho.data()), scratch_.rho.data(), perm, keep);
     }
-    if (keep > 0 && (mid_step_ || verlet())) {  // a symplectic step's start values, Verlet's previous ones
+    const bool carry_v = mid_step_ || verlet(), carry_rho_n = carry_v || leapfrog_continuity();
+    if (keep > 0 && carry_rho_n)  // a symplectic step's start density, Verlet's previous one, leapfrog's drho
       launch("gather_rho_n", gather_array_kernel<Real>, blocks_for(keep, kBlock), kBlock, stream,
              static_cast<const Real*>(rho_n_.data()), rho_tmp_.data(), perm, keep);
+    if (keep > 0 && carry_v) {
       for (int d = 0; d < D; ++d)
         launch("gather_v_n", gather_array_kernel<Vel>, blocks_for(keep, kBlock), kBlock, stream,
                static_cast<const Vel*>(v_n_[d].data()), v_tmp_[d].data(), perm, keep);
     }
     f_.swap_fields(scratch_, kPermuted);
     if (continuity()) f_.rho.swap(scratch_.rho);
-    if (mid_step_ || verlet()) {
-      rho_n_.swap(rho_tmp_);
+    if (carry_rho_n) rho_n_.swap(rho_tmp_);
+    if (carry_v) {
       for (int d = 0; d < D; ++d) v_n_[d].swap(v_tmp_[d]);
     }
     set_count(keep);
@@ -260,8 +264,10 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     const CellTable fc{fstart_.data()}, bc{bstart_dev_.data()};
     if (!paper_) {
       with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+        const bool kick_rho = leapfrog_continuity() && dt_prev > 0;
         launch("scheme_density", scheme_density_kernel<P, D, decltype(kern)>, blocks_for(n, kBlockPair), kBlockPair,
-               stream, f, fc, b_.view(), bc, g_, kern, st_, !continuity());
+               stream, f, fc, b_.view(), bc, g_, kern, st_, !continuity(),
+               static_cast<const Real*>(kick_rho ? rho_n_.data() : nullptr), 0.5 * dt_prev);
       });
       if (phys_.integrator == IntegratorKind::leapfrog && dt_prev > 0)
         launch("kick", kick_kernel<P, D>, blocks_for(n, kBlock), kBlock, stream, f, 0.5 * dt_prev);
@@ -313,6 +319,9 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   // ---- the configurable scheme (as CpuSolver::scheme_integrate) --------------------------------
   bool continuity() const { return phys_.density == DensityKind::continuity; }
   bool verlet() const { return !paper_ && phys_.integrator == IntegratorKind::verlet; }
+  bool leapfrog_continuity() const {
+    return !paper_ && phys_.integrator == IntegratorKind::leapfrog && continuity();
+  }
   void copy_to_old() {
     const size_t n = size_t(n_);
     if (n == 0) return;
@@ -323,10 +332,15 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   }
   // Verlet's previous-step velocity and density and its step count in the checkpoint (as the CPU's).
   void save_extra(std::ostream& out) const override {
-    if (!verlet()) return;
     const size_t n = size_t(n_);
     std::vector<Vel> v;
     std::vector<Real> r;
+    if (leapfrog_continuity()) {  // the last drho/dt
+      download(r, rho_n_, n, stream);
+      GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+      this->put_array(out, r.data(), n);
+    }
+    if (!verlet()) return;
     for (int d = 0; d < D; ++d) {
       download(v, v_n_[d], n, stream);
       GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
@@ -339,10 +353,15 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     this->put_array(out, &count, 1);
   }
   void load_extra(std::istream& in) override {
-    if (!verlet()) return;
     const size_t n = size_t(n_);
     std::vector<Vel> v;
     std::vector<Real> r;
+    if (leapfrog_continuity()) {
+      this->get_array(in, r, n, "leapfrog drho");
+      upload(rho_n_, r, stream);
+      GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+    }
+    if (!verlet()) return;
     for (int d = 0; d < D; ++d) {
       this->get_array(in, v, n, "verlet v_old");
       upload(v_n_[d], v, stream);
@@ -365,7 +384,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     if (phys_.integrator == IntegratorKind::leapfrog) {
       if (n_ > 0)
         launch("scheme_leapfrog", scheme_leapfrog_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
-               static_cast<const Real*>(drho), dt, g_);
+               static_cast<const Real*>(drho), rho_n_.data(), dt, g_);
       return;
     }
     if (verlet()) {

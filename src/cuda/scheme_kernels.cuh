@@ -16,14 +16,18 @@ namespace gridsph::cuda_detail {
 namespace {  // each per-policy translation unit has its own copy
 
 // The density of the step's positions (summation with kernel K; a continuity density is already
-// there) and the EOS.
+// there, or, with leapfrog, completed by its first half kick with the last drho/dt) and the EOS.
 template <class P, int D, class K>
 __global__ void __launch_bounds__(kBlockPair)
     scheme_density_kernel(FluidView<P, D> f, CellTable fc, BoundaryView<P, D> b, CellTable bc, GridFrame<D> g,
-                          K kern, SchemeTerms<typename P::Real, D> k, bool summation) {
+                          K kern, SchemeTerms<typename P::Real, D> k, bool summation,
+                          const typename P::Real* last_drho, double half_dt) {
+  using Real = typename P::Real;
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= f.n) return;
-  const auto rho = summation ? density_of_with<P, D, K>(i, f, fc, b, bc, g, kern, k.mass) : f.rho[i];
+  const Real rho = summation ? density_of_with<P, D, K>(i, f, fc, b, bc, g, kern, k.mass)
+                   : last_drho ? f.rho[i] + Real(half_dt) * last_drho[i]
+                               : f.rho[i];
   f.rho[i] = rho;
   f.p[i] = k.eos.pressure(rho);
 }
@@ -46,13 +50,18 @@ __global__ void __launch_bounds__(kBlockPair)
   if (!ok) atomicAdd(bad, 1);
 }
 
-// Leapfrog's second half kick and drift, and a continuity density's rho += dt drho/dt.
+// Leapfrog's second half kick and drift, and a continuity density's second half kick (its drho/dt
+// kept in last_drho for the next step's first).
 template <class P, int D>
-__global__ void scheme_leapfrog_kernel(FluidView<P, D> f, const typename P::Real* drho, double dt, GridFrame<D> g) {
+__global__ void scheme_leapfrog_kernel(FluidView<P, D> f, const typename P::Real* drho, typename P::Real* last_drho,
+                                       double dt, GridFrame<D> g) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= f.n) return;
   kick_drift<P, D>(i, f, dt, g);
-  if (drho) f.rho[i] = f.rho[i] + typename P::Real(dt) * drho[i];
+  if (drho) {
+    f.rho[i] = f.rho[i] + typename P::Real(0.5 * dt) * drho[i];
+    last_drho[i] = drho[i];
+  }
 }
 
 // The symplectic predictor and corrector (core/integrate.hpp); v_n: D pointers.

@@ -127,6 +127,7 @@ TEST(SchemeOptions, EveryOptionIsThreadCountIndependentAndResumesBitForBit) {
       "preset = \"modern\"\nviscosity = \"laminar\"\nnu = 1e-4",
       "preset = \"modern\"\ntime_step = \"monaghan\"",
       "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",  // resumed between two Euler steps
+      "preset = \"modern\"\nintegrator = \"leapfrog\"",                  // continuity kicked with the velocity
       "kernel = \"wendland_c2\"",                               // the paper's scheme with another kernel
       "kernel = \"quintic\"\nintegrator = \"symplectic\"",  // summation density, symplectic
       "preset = \"modern\"\ndensity = \"summation\"\ndiffusion = \"none\"",
@@ -203,6 +204,7 @@ const std::vector<std::string>& cuda_options() {
       "preset = \"modern\"\ndiffusion = \"molteni\"",
       "preset = \"modern\"\nviscosity = \"laminar\"\nnu = 1e-4",
       "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",
+      "preset = \"modern\"\nintegrator = \"leapfrog\"",
       "kernel = \"wendland_c2\"",  // summation density, leapfrog
   };
   return o;
@@ -240,7 +242,8 @@ TEST_P(SchemeOnCuda, MatchesTheCpuUnderEveryOption) {
 // continuity density travels in the checkpoint), and a repeated run gives the same bits.
 TEST_P(SchemeOnCuda, ResumesBitForBit) {
   const Combo c = GetParam();
-  for (const char* scheme : {"preset = \"modern\"", "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7"}) {
+  for (const char* scheme : {"preset = \"modern\"", "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",
+                             "preset = \"modern\"\nintegrator = \"leapfrog\""}) {
   SCOPED_TRACE(scheme);
   const SolverSetup s = dam_break_with(scheme);
   auto run = [&](Solver& solver, int steps) {

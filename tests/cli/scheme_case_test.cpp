@@ -168,8 +168,7 @@ TEST(SchemeCase, ParametersOutOfRange) {
   expect_error("[scheme]\nverlet_every = 2.5\n", "scheme.verlet_every", {"2.5", "must be an integer"});
   // what is not built says so, naming the keys
   EXPECT_NO_THROW(read("[scheme]\npreset = \"modern\"\nintegrator = \"verlet\"\n"));
-  expect_error("[scheme]\npreset = \"modern\"\nintegrator = \"leapfrog\"\n", "scheme.integrator",
-               {"\"continuity\"", "\"leapfrog\"", "symplectic"});
+  EXPECT_NO_THROW(read("[scheme]\npreset = \"modern\"\nintegrator = \"leapfrog\"\n"));
   expect_error("[scheme]\nnu = \"x\"\n", "scheme.nu", {"must be a number"});
 }
 
@@ -398,7 +397,6 @@ TEST(SchemeCase, ProgramExitsWith2) {
   };
   const std::vector<Bad> bad = {
       {"--set scheme.kernel=quintc", "scheme.kernel = \"quintc\""},
-      {"--set scheme.preset=modern --set scheme.integrator=leapfrog", "scheme.integrator = \"leapfrog\""},
       {"--set scheme.diffusion=fourtakas", "scheme.diffusion = \"fourtakas\""},
       {"--set scheme.nu=0", "scheme.nu = 0"},
       {"--set scheme.verlet_every=0", "scheme.verlet_every = 0"},
