@@ -38,9 +38,15 @@ class CpuSolver final : public SolverBase<P, D> {
         st_(SchemeTerms<Real, D>::make(s.physics)) {
     threads_ = s.threads > 0 ? s.threads : omp_get_max_threads();
     part_.set_threads(threads_);
-    if (!paper_ && this->decomposed())
-      throw std::invalid_argument("a scheme other than the paper's runs in one process only for now "
-                                  "(decomposed runs: [scheme] preset = \"paper\")");
+    // A decomposed run exchanges the field list's particles only: a scheme whose particles carry
+    // more (a continuity density's last drho/dt or previous values; the symplectic step's second
+    // evaluation, which would need its own exchange) runs in one process.
+    if (!paper_ && this->decomposed() && (phys_.density == DensityKind::continuity ||
+                                          phys_.integrator != IntegratorKind::leapfrog))
+      throw std::invalid_argument(
+          "decomposed runs take the summation density with the leapfrog integrator only for now "
+          "(scheme.density = \"summation\", scheme.integrator = \"leapfrog\"; any kernel, viscosity and "
+          "time step); run a continuity density, symplectic or verlet in one process");
     if (leapfrog_continuity()) rho_n_.assign(size_t(hp_.nf()), Real(0));  // no drho/dt before the first step
     if (verlet()) {  // the previous step's values start as the initial ones (the first step is an Euler step)
       const auto f = hp_.fluid_view();
@@ -287,7 +293,7 @@ class CpuSolver final : public SolverBase<P, D> {
           pr_[size_t(i)] = pressure_term(rho, p);
           c_[size_t(i)] = st_.eos.sound_speed(rho);
           inv_rho_[size_t(i)] = Real(1) / rho;
-          if (half_dt > 0) kick<P, D>(i, f, half_dt);
+          if (half_dt > 0 && !f.ghost[i]) kick<P, D>(i, f, half_dt);  // a ghost's velocity comes from its owner
           for (int d = 0; d < D; ++d) f.a[d][i] = a_prev_[d][size_t(i)] = Real(0);
           f.dtc[i] = mu_prev_[size_t(i)] = drho_[size_t(i)] = drho_prev_[size_t(i)] = Real(0);
         }
@@ -330,6 +336,7 @@ class CpuSolver final : public SolverBase<P, D> {
             ok = ok && std::isfinite(double(acc[d]));
           }
           f.dtc[i] = bound;
+          if (f.ghost[i]) continue;  // its owner counts it
           dt_min = std::min(dt_min, double(bound));
           bad += ok ? 0 : 1;
         }
@@ -359,6 +366,7 @@ class CpuSolver final : public SolverBase<P, D> {
       // and the next step's density pass completes it with the same drho^n (kept in rho_n_).
       Real* const last = rho_n_.data();
       for_each_particle([&](int i) {
+        if (f.ghost[i]) return;  // dropped before the next step
         kick_drift<P, D>(i, f, dt, g);
         if (drho) {
           f.rho[i] = f.rho[i] + Real(0.5 * dt) * drho[i];
@@ -480,6 +488,7 @@ class CpuSolver final : public SolverBase<P, D> {
       if (!f.ghost[i]) continue;
       pr_[size_t(i)] = pressure_term(f.rho[i], f.p[i]);
       c_[size_t(i)] = k_.eos.sound_speed(f.rho[i]);
+      if (!paper_) inv_rho_[size_t(i)] = Real(1) / f.rho[i];  // as scheme_density computes it
     }
   }
 

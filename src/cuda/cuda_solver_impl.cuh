@@ -109,9 +109,15 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
         paper_(s.physics.paper_scheme()),
         phys_(s.physics),
         st_(SchemeTerms<Real, D>::make(s.physics)) {
-    if (!paper_ && this->decomposed())
-      throw std::invalid_argument("a scheme other than the paper's runs in one process only for now "
-                                  "(decomposed runs: [scheme] preset = \"paper\")");
+    // A decomposed run exchanges the field list's particles only: a scheme whose particles carry
+    // more (a continuity density's last drho/dt or previous values; the symplectic step's second
+    // evaluation, which would need its own exchange) runs in one process.
+    if (!paper_ && this->decomposed() && (phys_.density == DensityKind::continuity ||
+                                          phys_.integrator != IntegratorKind::leapfrog))
+      throw std::invalid_argument(
+          "decomposed runs take the summation density with the leapfrog integrator only for now "
+          "(scheme.density = \"summation\", scheme.integrator = \"leapfrog\"; any kernel, viscosity and "
+          "time step); run a continuity density, symplectic or verlet in one process");
 
     // Sort keys (bin, id): the bins 0 .. ncells (ncells: removed) above the ids' bits.
     id_bits_ = bits_for(hp_.n_fluid_initial > 0 ? hp_.n_fluid_initial - 1 : 0);

@@ -46,6 +46,10 @@ __global__ void __launch_bounds__(kBlockPair)
     ok = ok && gisfinite(double(r.a[d]));
   }
   drho[i] = r.drho;
+  if (f.ghost[i]) {  // its owner counts it: out of the minimum and the non-finite count
+    f.dtc[i] = typename P::Real(1e30);
+    return;
+  }
   f.dtc[i] = r.dt;
   if (!ok) atomicAdd(bad, 1);
 }
@@ -56,7 +60,7 @@ template <class P, int D>
 __global__ void scheme_leapfrog_kernel(FluidView<P, D> f, const typename P::Real* drho, typename P::Real* last_drho,
                                        double dt, GridFrame<D> g) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i >= f.n) return;
+  if (i >= f.n || f.ghost[i]) return;  // ghosts are dropped before the next step
   kick_drift<P, D>(i, f, dt, g);
   if (drho) {
     f.rho[i] = f.rho[i] + typename P::Real(0.5 * dt) * drho[i];

@@ -267,6 +267,30 @@ def test_cuda_backend_on_two_ranks_emulated_device():
         assert rms_cpu <= limit, (mode, rms_cpu)
 
 
+def test_a_scheme_without_extra_state_agrees_on_3_ranks():
+    """[scheme] with the summation density and leapfrog, the quintic kernel (support 3h: cells of
+    3h), laminar viscosity and DualSPHysics' time step: bit-identical on 1 and 3 ranks (CPU), and
+    on 2 ranks of the emulated device against one; a continuity density is refused under mpirun."""
+    scheme = ["--set", "scheme.kernel=quintic", "--set", "scheme.viscosity=laminar", "--set", "scheme.nu=1e-4",
+              "--set", "scheme.time_step=dualsphysics", "--max-steps", "150"]
+    for mode in ("double", "grid"):
+        ref = run_case(0, os.path.join(TMP, f"sch_s_{mode}"), ["-p", mode] + scheme)
+        out = run_case(3, os.path.join(TMP, f"sch_p_{mode}"), ["-p", mode] + scheme)
+        same, rms = agreement(ref, out, DX2D)
+        print(f"  scheme (quintic, laminar) {mode}, 3 ranks: rms/dx {rms:.3g}, bit-identical {same}")
+        assert same and rms <= 1e-12, (mode, rms)
+        check_gauges_agree(ref, out)
+    if EMU and os.path.exists(EMU):
+        one = run_case(0, os.path.join(TMP, "sch_cuda1"), ["-b", "cuda"] + scheme, EMU)
+        two = run_case(2, os.path.join(TMP, "sch_cuda2"), ["-b", "cuda"] + scheme, EMU)
+        same, rms = agreement(one, two, DX2D)
+        print(f"  scheme on the emulated device, 2 ranks: rms/dx {rms:.3g}, bit-identical {same}")
+        assert same, rms
+    r = mpirun(2, ["run", "--out", os.path.join(TMP, "sch_refused"), "--quiet", "--set", "scheme.preset=modern"])
+    assert r.returncode == 2 and "decomposed runs take the summation density" in r.stderr, (r.returncode,
+                                                                                             r.stderr[-2000:])
+
+
 def test_a_grid_too_small_for_the_ranks_is_refused():
     # dx = 0.03 m: 6 x 9 search cells, and no way to give 5 blocks two cells each
     coarse = ["--set", "resolution.dx=0.03", "--set", "tank.layers=1", "--set", "domain.min=[-0.1,-0.1]",
