@@ -69,7 +69,7 @@ TEST_P(SchemeStillWater, KeepsItsHydrostaticPressureAndStaysAtRest) {
   const auto [mode, dim] = GetParam();
   const double dx = dim == 2 ? 0.005 : 0.01;
   const SolverSetup s = still_tank(dim, kModern, dx);
-  const Snapshot out = run_for(s, mode, dim == 2 ? 0.5 : 0.25, 2);
+  const Snapshot out = run_for(s, mode, dim == 2 ? 0.5 : 0.25, 1);
   ASSERT_EQ(out.n_fluid, s.n_fluid());
   const double g = 9.81, rho0 = 1000, H = 0.1;
   const int bands = 4;
@@ -101,12 +101,9 @@ TEST_P(SchemeStillWater, KeepsItsHydrostaticPressureAndStaysAtRest) {
   EXPECT_LT(vmax, 0.12 * std::sqrt(g * H)) << mode << " " << dim << "D";
 }
 
-std::vector<SchemeCase> scheme_cases() {
-  std::vector<SchemeCase> c;
-  for (const auto& m : all_modes())
-    for (int dim : {2, 3}) c.push_back({m, dim});
-  return c;
-}
+// double and grid in 2D, double and gridf in 3D: each run is thousands of steps (the other modes'
+// sums are checked in every option below and against the CUDA backend).
+std::vector<SchemeCase> scheme_cases() { return {{"double", 2}, {"grid", 2}, {"double", 3}, {"gridf", 3}}; }
 std::string scheme_case_name(const ::testing::TestParamInfo<SchemeCase>& info) {
   return info.param.mode + "_" + std::to_string(info.param.dim) + "D";
 }
