@@ -10,13 +10,12 @@
 
 namespace gridsph {
 
-// Summation density, eq. (6): rho_i = sum_j m W(r_ij, h), over fluid and boundary particles
-// (self included). All particles carry the same mass, so h_ij = h and m_j = m.
-template <class P, int D>
-GRIDSPH_HD typename P::Real density_of(int i, const FluidView<P, D>& f, CellTable fc,
-                                       const BoundaryView<P, D>& b, CellTable bc,
-                                       const GridFrame<D>& g,
-                                       const Constants<typename P::Real, D>& k) {
+// Summation density, eq. (6), with kernel K: rho_i = m sum_j W_ij over fluid and boundary
+// particles (self included). All particles carry the same mass, so h_ij = h and m_j = m.
+template <class P, int D, class K>
+GRIDSPH_HD typename P::Real density_of_with(int i, const FluidView<P, D>& f, CellTable fc, const BoundaryView<P, D>& b,
+                                            CellTable bc, const GridFrame<D>& g, const K& kern,
+                                            typename P::Real mass) {
   using Real = typename P::Real;
   const auto pi = P::template load<D>(f.x, f.cell, i);
   const Vec<D, int32_t> ci = g.unlinear(f.lin[i]);
@@ -26,7 +25,7 @@ GRIDSPH_HD typename P::Real density_of(int i, const FluidView<P, D>& f, CellTabl
     for (int j = fr.begin[r]; j < fr.end[r]; ++j) {
       const auto rij = P::pair_vector(pi, P::template load<D>(f.x, f.cell, j), g);
       const Real r2 = dot(rij, rij);
-      if (r2 < k.kernel.support2) sum += k.kernel.w(r2);  // skip the root for the ~60% outside 2h
+      if (r2 < kern.support2) sum += kern.w(r2);
     }
   if (b.n > 0) {
     const RowRanges<D> br = candidate_rows<D>(g, ci, bc.start);
@@ -34,10 +33,19 @@ GRIDSPH_HD typename P::Real density_of(int i, const FluidView<P, D>& f, CellTabl
       for (int j = br.begin[r]; j < br.end[r]; ++j) {
         const auto rij = P::pair_vector(pi, P::template load<D>(b.x, b.cell, j), g);
         const Real r2 = dot(rij, rij);
-        if (r2 < k.kernel.support2) sum += k.kernel.w(r2);
+        if (r2 < kern.support2) sum += kern.w(r2);
       }
   }
-  return k.mass * sum;
+  return mass * sum;
+}
+
+// The paper's: with the run's cubic spline.
+template <class P, int D>
+GRIDSPH_HD typename P::Real density_of(int i, const FluidView<P, D>& f, CellTable fc,
+                                       const BoundaryView<P, D>& b, CellTable bc,
+                                       const GridFrame<D>& g,
+                                       const Constants<typename P::Real, D>& k) {
+  return density_of_with<P, D>(i, f, fc, b, bc, g, k.kernel, k.mass);
 }
 
 // What the pair sums need of a particle besides its position and velocity: p / rho^2 and the

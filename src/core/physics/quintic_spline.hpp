@@ -19,15 +19,7 @@ struct QuinticSpline {
   static constexpr double norm_unit() {
     return D == 1 ? 1.0 / 120.0 : (D == 2 ? 7.0 / (478.0 * detail::kPi) : 1.0 / (120.0 * detail::kPi));
   }
-  static QuinticSpline make(double h) {
-    QuinticSpline k;
-    const double hd = detail::h_power<D>(h);
-    k.inv_h = T(1.0 / h);
-    k.cn = T(norm_unit() / hd);
-    k.grad_cn = T(norm_unit() / (hd * h * h));
-    k.support2 = T(9.0 * h * h);
-    return k;
-  }
+  static QuinticSpline make(double h) { return detail::make_kernel<QuinticSpline, D, T>(h); }
   GRIDSPH_HD_INLINE static T pow5(T x) {
     const T x2 = x * x;
     return x2 * x2 * x;

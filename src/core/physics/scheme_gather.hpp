@@ -13,35 +13,6 @@
 
 namespace gridsph {
 
-// Summation density, eq. (6), with kernel K: rho_i = m sum_j W_ij over fluid and wall neighbours,
-// self included (as density_of, with the run's kernel).
-template <class P, int D, class K>
-GRIDSPH_HD typename P::Real density_of_with(int i, const FluidView<P, D>& f, CellTable fc, const BoundaryView<P, D>& b,
-                                            CellTable bc, const GridFrame<D>& g, const K& kern,
-                                            typename P::Real mass) {
-  using Real = typename P::Real;
-  const auto pi = P::template load<D>(f.x, f.cell, i);
-  const Vec<D, int32_t> ci = g.unlinear(f.lin[i]);
-  Real sum = Real(0);
-  const RowRanges<D> fr = candidate_rows<D>(g, ci, fc.start);
-  for (int r = 0; r < fr.count; ++r)
-    for (int j = fr.begin[r]; j < fr.end[r]; ++j) {
-      const auto rij = P::pair_vector(pi, P::template load<D>(f.x, f.cell, j), g);
-      const Real r2 = dot(rij, rij);
-      if (r2 < kern.support2) sum += kern.w(r2);
-    }
-  if (b.n > 0) {
-    const RowRanges<D> br = candidate_rows<D>(g, ci, bc.start);
-    for (int r = 0; r < br.count; ++r)
-      for (int j = br.begin[r]; j < br.end[r]; ++j) {
-        const auto rij = P::pair_vector(pi, P::template load<D>(b.x, b.cell, j), g);
-        const Real r2 = dot(rij, rij);
-        if (r2 < kern.support2) sum += kern.w(r2);
-      }
-  }
-  return mass * sum;
-}
-
 template <class Real, int D>
 struct SchemeForce {
   Vec<D, Real> a;  // acceleration with gravity

@@ -18,6 +18,18 @@ template <int D>
 constexpr double h_power(double h) {
   return D == 1 ? h : (D == 2 ? h * h : h * h * h);
 }
+// The constants every kernel of the list holds (inv_h, cn, grad_cn, support2), from its
+// normalisation a_D h^D (K::norm_unit) and its support radius / h (K::support_factor).
+template <class K, int D, class T>
+K make_kernel(double h) {
+  K k;
+  const double hd = h_power<D>(h);
+  k.inv_h = T(1.0 / h);
+  k.cn = T(K::norm_unit() / hd);
+  k.grad_cn = T(K::norm_unit() / (hd * h * h));
+  k.support2 = T(K::support_factor * K::support_factor * h * h);  // 4.0 h h (9.0 h h): as written before
+  return k;
+}
 }  // namespace detail
 
 template <int D, class T>
@@ -29,15 +41,7 @@ struct WendlandC2 {
   static constexpr double norm_unit() {  // a_D h^D
     return D == 1 ? 5.0 / 8.0 : (D == 2 ? 7.0 / (4.0 * detail::kPi) : 21.0 / (16.0 * detail::kPi));
   }
-  static WendlandC2 make(double h) {
-    WendlandC2 k;
-    const double hd = detail::h_power<D>(h);
-    k.inv_h = T(1.0 / h);
-    k.cn = T(norm_unit() / hd);
-    k.grad_cn = T(norm_unit() / (hd * h * h));
-    k.support2 = T(4.0 * h * h);
-    return k;
-  }
+  static WendlandC2 make(double h) { return detail::make_kernel<WendlandC2, D, T>(h); }
   GRIDSPH_HD_INLINE T w(T r2) const {
     const T q = gsqrt(r2) * inv_h;
     const T s = gmax(T(1) - T(0.5) * q, T(0));
@@ -67,15 +71,7 @@ struct WendlandC4 {
   static constexpr double norm_unit() {
     return D == 1 ? 3.0 / 4.0 : (D == 2 ? 9.0 / (4.0 * detail::kPi) : 495.0 / (256.0 * detail::kPi));
   }
-  static WendlandC4 make(double h) {
-    WendlandC4 k;
-    const double hd = detail::h_power<D>(h);
-    k.inv_h = T(1.0 / h);
-    k.cn = T(norm_unit() / hd);
-    k.grad_cn = T(norm_unit() / (hd * h * h));
-    k.support2 = T(4.0 * h * h);
-    return k;
-  }
+  static WendlandC4 make(double h) { return detail::make_kernel<WendlandC4, D, T>(h); }
   GRIDSPH_HD_INLINE T w(T r2) const {
     const T q = gsqrt(r2) * inv_h;
     const T s = gmax(T(1) - T(0.5) * q, T(0));
