@@ -235,6 +235,7 @@ SolverSetup build_setup(const CaseConfig& c) {
   p.integrator = sc.integrator;
   p.verlet_every = sc.verlet_every;
   p.time_step = sc.time_step;
+  p.walls = sc.walls;
   // A continuity density starts from the hydrostatic column (a summation density is computed
   // from the positions: fluid_rho stays empty, rho0).
   if (sc.density == DensityKind::continuity) {

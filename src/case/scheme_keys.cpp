@@ -85,6 +85,12 @@ const KeyTable<SchemeSpec>& scheme_key_table() {
             "time-step bound: Monaghan (1992) as the paper, or DualSPHysics' force and viscous bounds",
             [](const SchemeSpec& s) { return ix(s.time_step); },
             [](SchemeSpec& s, double v) { s.time_step = as<TimeStepKind>(v); }},
+          K{"walls", KeyKind::choice, {"repulsive", "dbc"}, {"repulsive", "repulsive"}, {},
+            "wall model: the paper's fixed particles that mirror the fluid and repel it, or dynamic "
+            "boundary particles (DBC, as DualSPHysics) with a density of their own from the continuity "
+            "equation (at least rho0) and the pressure of the EOS; one process only for now",
+            [](const SchemeSpec& s) { return ix(s.walls); },
+            [](SchemeSpec& s, double v) { s.walls = as<WallKind>(v); }},
       }};
   return t;
 }
@@ -127,6 +133,7 @@ std::string scheme_summary(const SchemeSpec& s) {
   out += ", " + name(4, int(s.viscosity)) + " viscosity";
   if (s.viscosity == ViscosityKind::laminar) out += fmt::format(" (nu {:g} m^2/s)", s.nu);
   out += ", " + name(6, int(s.integrator)) + ", " + name(8, int(s.time_step)) + " time step";
+  if (s.walls != WallKind::repulsive) out += ", " + name(9, int(s.walls)) + " walls";
   if (!is_paper_scheme(s) && s.preset == "paper") out = "paper with changes" + out.substr(5);
   return out;
 }
@@ -141,7 +148,7 @@ SchemePhysicsDefaults scheme_physics_defaults(const std::string& preset) {
 bool is_paper_scheme(const SchemeSpec& s) {
   const SchemeSpec p = scheme_preset("paper");
   return s.kernel == p.kernel && s.density == p.density && s.diffusion == p.diffusion &&
-         s.viscosity == p.viscosity && s.integrator == p.integrator && s.time_step == p.time_step;
+         s.viscosity == p.viscosity && s.integrator == p.integrator && s.time_step == p.time_step && s.walls == p.walls;
 }
 
 }  // namespace gridsph

@@ -40,7 +40,7 @@ struct SchemePhysicsDefaults {
 };
 SchemePhysicsDefaults scheme_physics_defaults(const std::string& preset);
 
-// Components as the paper runs them (kernel, density, diffusion, viscosity, integrator, time step;
+// Components as the paper runs them (kernel, density, diffusion, viscosity, integrator, time step, walls;
 // PhysicsParams::paper_scheme's test). Its parameters (delta, nu, verlet_every) do not count.
 bool is_paper_scheme(const SchemeSpec& s);
 

@@ -31,6 +31,8 @@ struct TaitEos {
     T p = B * (xg - T(1));
     return clamp && p < T(0) ? T(0) : p;
   }
+  // The density of pressure p (p > -B), the EOS inverted: rho0 (p / B + 1)^(1 / gamma).
+  GRIDSPH_HD T density(T p) const { return rho0 * ratio_pow(p / B + T(1), T(1) / gamma); }
   GRIDSPH_HD T sound_speed(T rho) const {
     const T x = rho * inv_rho0;
     if (gamma7) return c0 * x * x * x;

@@ -35,12 +35,13 @@ struct PhysicsParams {
   IntegratorKind integrator = IntegratorKind::leapfrog;
   int verlet_every = 40;         // Verlet: an Euler step every N steps
   TimeStepKind time_step = TimeStepKind::monaghan;
+  WallKind walls = WallKind::repulsive;
 
   // The paper's scheme exactly: what every backend runs with its tuned passes.
   bool paper_scheme() const {
     return kernel == KernelKind::cubic && density == DensityKind::summation && diffusion == DiffusionKind::none &&
            viscosity == ViscosityKind::artificial && integrator == IntegratorKind::leapfrog &&
-           time_step == TimeStepKind::monaghan;
+           time_step == TimeStepKind::monaghan && walls == WallKind::repulsive;
   }
 };
 

@@ -42,12 +42,16 @@ enum FieldFlag : unsigned {
   X(id, uint32_t, false, kPermuted | kSaved | kSnapshot | kHalo)                   \
   X(ghost, uint8_t, false, kPermuted | kSnapshot)
 
-// Fixed boundary particles (sorted by cell once).
+// Fixed boundary particles (sorted by cell once). rho and p are the wall's own density and
+// pressure under dynamic boundary conditions (scheme.walls = "dbc": rho is state, p follows from
+// it every evaluation); the repulsive walls leave them at rho0 and 0.
 #define GRIDSPH_BOUNDARY_FIELDS(X)                                   \
   X(x, Coord, true, kSaved | kSnapshot | kHalo)                      \
   X(cell, int32_t, true, kSaved | kSnapshot | kCellRelative | kHalo) \
   X(lin, int32_t, false, kSaved)                                     \
-  X(id, uint32_t, false, kSaved | kSnapshot | kHalo)
+  X(id, uint32_t, false, kSaved | kSnapshot | kHalo)                 \
+  X(rho, Real, false, kSaved | kSnapshot)                            \
+  X(p, Real, false, kSnapshot)
 
 // The member type of a field: T[D] for a vector field, T for a scalar one (T is a pointer in a
 // view, an array in storage).

@@ -15,6 +15,7 @@
 #include "core/policy_list.hpp"
 #include "cpu/half_stencil.hpp"
 #include "cpu/scheme_half.hpp"
+#include "core/physics/dynamic_walls.hpp"
 #include "core/physics/kernel_list.hpp"
 #include "model/precision_names.hpp"
 #include "particles/host_packing.hpp"
@@ -229,6 +230,7 @@ class CpuSolver final : public SolverBase<P, D> {
   bool continuity() const { return phys_.density == DensityKind::continuity; }
   bool verlet() const { return !paper_ && phys_.integrator == IntegratorKind::verlet; }
   bool antuono() const { return continuity() && phys_.diffusion == DiffusionKind::antuono; }
+  bool dbc() const { return phys_.walls == WallKind::dbc; }
   bool leapfrog_continuity() const {
     return !paper_ && phys_.integrator == IntegratorKind::leapfrog && continuity();
   }
@@ -244,6 +246,7 @@ class CpuSolver final : public SolverBase<P, D> {
     this->put_array(out, &count, 1, typename Base::ExtraRows{});
   }
   void load_extra(std::istream& in, const typename Base::ExtraRows& rows) override {
+    walls_ready_ = true;  // a dynamic wall's density came with the boundary fields
     if (leapfrog_continuity()) this->get_array(in, rho_n_, rows, "leapfrog drho");
     if (!verlet()) return;
     for (int d = 0; d < D; ++d) this->get_array(in, v_n_[d], rows, "verlet v_old");
@@ -321,6 +324,7 @@ class CpuSolver final : public SolverBase<P, D> {
       gradient_pass();
       for (int d = 0; d < D; ++d) G.d[d] = grad_[d].data();
     }
+    if (dbc()) wall_pass();
     with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
       auto sums = [&](int t) {
         cpu::for_share_layers<D>(g_, fstart_.data(), ws, part_, t, [&](int i, const auto& rows) {
@@ -358,6 +362,38 @@ class CpuSolver final : public SolverBase<P, D> {
       out.non_finite += bad_share[size_t(t)];
     }
     return out;
+  }
+
+  // Dynamic walls (core/physics/dynamic_walls.hpp): on a run's first evaluation their density
+  // from the hydrostatic fluid around them, then every evaluation their pressure (what the pair
+  // sweep reads) and drho/dt, each wall particle a gather of its own (any thread count: the same
+  // bits).
+  void wall_pass() {
+    const auto f = hp_.fluid_view();
+    const auto w = hp_.boundary_view();
+    const CellTable fc{fstart_.data()};
+    wall_drho_.resize(size_t(w.n));
+    Real* const wd = wall_drho_.data();
+    const auto k = st_;
+    const GridFrame<D> g = g_;
+    const bool first = !walls_ready_;
+    with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+      for (int b = 0; b < w.n; ++b) {
+        if (first) w.rho[b] = wall_initial_density_of<P, D>(b, w, f, fc, g, kern, k);
+        w.p[b] = k.eos.pressure(w.rho[b]);
+        wd[b] = wall_continuity_of<P, D>(b, w, f, fc, g, kern, k);
+      }
+    });
+    walls_ready_ = true;
+  }
+  // The walls' density over a step of dt from rho_start at the rate of the last evaluation.
+  void advance_walls(const Real* rho_start, double dt) {
+    const auto w = hp_.boundary_view();
+    const Real* const wd = wall_drho_.data();
+    const Real rho0 = st_.eos.rho0, h = Real(dt);
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int b = 0; b < w.n; ++b) w.rho[b] = advance_wall_density(rho_start[b], wd[b], h, rho0);
   }
 
   // Antuono's renormalised density gradient G of every particle (core/physics/density_gradient.hpp):
@@ -416,6 +452,7 @@ class CpuSolver final : public SolverBase<P, D> {
           last[i] = drho[i];
         }
       });
+      if (dbc()) advance_walls(hp_.boundary_view().rho, dt);  // forward Euler
       return;
     }
     if (verlet()) {
@@ -427,6 +464,7 @@ class CpuSolver final : public SolverBase<P, D> {
       for_each_particle([&](int i) {
         if (!f.ghost[i]) verlet_step<P, D>(i, f, vo, ro, drho, dt, euler, g);  // ghosts: dropped next step
       });
+      if (dbc()) advance_walls(hp_.boundary_view().rho, dt);  // forward Euler
       ++verlet_count_;
       return;
     }
@@ -440,6 +478,11 @@ class CpuSolver final : public SolverBase<P, D> {
       for_each_particle([&](int i) {
         if (!f.ghost[i]) symplectic_predict<P, D>(i, f, vn, rn, drho, dt, g);  // ghosts: remade of the predicted
       });
+      if (dbc()) {  // the walls' midpoint rule: to the half step at the start's rate, then the step at the half's
+        const auto w = hp_.boundary_view();
+        wall_rho_n_.assign(w.rho, w.rho + w.n);
+        advance_walls(wall_rho_n_.data(), 0.5 * dt);
+      }
     }
     this->clock_->mark(Phase::integrate);
     mid_step_ = true;  // the start values move with their particles (sort, migration)
@@ -453,6 +496,7 @@ class CpuSolver final : public SolverBase<P, D> {
     for_each_particle([&](int i) {
       if (!f.ghost[i]) symplectic_correct<P, D>(i, f, vn, rn, dr, dt, g);
     });
+    if (dbc()) advance_walls(wall_rho_n_.data(), dt);
   }
 
   // body(i) for every fluid particle, each thread over its share (the same particles in every
@@ -593,6 +637,9 @@ class CpuSolver final : public SolverBase<P, D> {
   std::vector<Real> grad_[D];           // Antuono's renormalised density gradient, per axis
   std::vector<Real> gsum_[kSymmetricEntries<D> + D], gsum_prev_[kSymmetricEntries<D> + D];  // its M, g
   std::vector<Real> inv_rho_;           // 1 / rho of each fluid particle, this step
+  std::vector<Real> wall_drho_;         // dynamic walls: drho/dt of each wall particle
+  std::vector<Real> wall_rho_n_;        // dynamic walls: the density at a symplectic step's start
+  bool walls_ready_ = false;            // dynamic walls: their first density has been set
   bool mid_step_ = false;               // between a symplectic predictor and corrector
   uint64_t verlet_count_ = 0;           // Verlet steps done (an Euler step every verlet_every)
   // A symplectic step's start density and velocity, or Verlet's previous-step ones (and their

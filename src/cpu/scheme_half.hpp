@@ -43,7 +43,8 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
   Real mine[D][W] = {};
   Real mine_rho[W] = {};
   Real mine_mu[W] = {};
-  const Real fluid_reach2 = kern.support2, wall_reach2 = gmax(kern.support2, k.wall.r0sq);
+  const Real fluid_reach2 = kern.support2, wall_reach2 = k.wall_reach2(kern.support2);
+  const bool dbc = k.dbc != Real(0);
   auto near = [&](const auto& x, const auto& cell, int j, Real reach2) GRIDSPH_LANE_INLINE {
     const auto rij = P::pair_vector(pos_i, P::template load<D>(x, cell, j), g);
     return dot(rij, rij) < reach2;
@@ -96,7 +97,10 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
         gr += k.gravity[d] * rij[d];
       }
       const Real F = kern.grad_factor(r2);
-      const auto t = scheme_wall_pair<Real, D>(k, F, r2, vr, gr, rho_i, pr_i, c_i);
+      const Real rho_j = b.rho[j];  // dynamic walls: the wall's own (as scheme_gather.hpp reads it)
+      const auto t = dbc ? scheme_dbc_pair<Real, D>(k, F, r2, vr, rho_i, pr_i, c_i, rho_j,
+                                                    pressure_term(rho_j, b.p[j]), k.eos.sound_speed(rho_j))
+                         : scheme_wall_pair<Real, D>(k, F, r2, vr, gr, rho_i, pr_i, c_i);
       for (int d = 0; d < D; ++d) mine[d][l] += t.s * rij[d] + t.lam * Real(v_i[d]);
       mine_rho[l] += t.drho;
       mine_mu[l] = gmax(mine_mu[l], t.abs_mu);

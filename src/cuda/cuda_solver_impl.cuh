@@ -293,6 +293,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       gradient_pass();
       for (int d = 0; d < D; ++d) G.d[d] = grad_[d].data();
     }
+    if (dbc()) wall_pass();
     if (n > 0) {
       const CellTable fc{fstart_.data()}, bc{bstart_dev_.data()};
       if (paper_) {
@@ -332,6 +333,27 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   bool continuity() const { return phys_.density == DensityKind::continuity; }
   bool verlet() const { return !paper_ && phys_.integrator == IntegratorKind::verlet; }
   bool antuono() const { return !paper_ && continuity() && phys_.diffusion == DiffusionKind::antuono; }
+  bool dbc() const { return phys_.walls == WallKind::dbc; }
+
+  // Dynamic walls, as the CPU backend's wall_pass: the first density on a run's first evaluation,
+  // then the pressure and drho/dt of every wall particle.
+  void wall_pass() {
+    const int nb = int(hp_.nb());
+    if (wall_drho_.size() < size_t(nb)) wall_drho_.resize(size_t(nb));
+    if (nb == 0) return;
+    const CellTable fc{fstart_.data()};
+    with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+      launch("wall_pass", wall_pass_kernel<P, D, decltype(kern)>, blocks_for(nb, kBlockPair), kBlockPair, stream,
+             b_.view(), fluid(), fc, g_, kern, st_, wall_drho_.data(), !walls_ready_);
+    });
+    walls_ready_ = true;
+  }
+  void advance_walls(const Real* rho_start, double dt) {
+    const int nb = int(hp_.nb());
+    if (nb > 0)
+      launch("advance_walls", advance_walls_kernel<P, D>, blocks_for(nb, kBlock), kBlock, stream, b_.view(),
+             rho_start, static_cast<const Real*>(wall_drho_.data()), Real(dt), st_.eos.rho0);
+  }
   // Antuono's renormalised density gradient of every particle; a decomposed run's ghosts then get
   // their owners' (HaloStore::pack_derived / unpack_derived below).
   void gradient_pass() {
@@ -380,6 +402,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     this->put_array(out, &count, 1, typename Base::ExtraRows{});
   }
   void load_extra(std::istream& in, const typename Base::ExtraRows& rows) override {
+    walls_ready_ = true;  // a dynamic wall's density came with the boundary fields
     std::vector<Vel> v;
     std::vector<Real> r;
     if (leapfrog_continuity()) {
@@ -419,6 +442,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       if (n_ > 0)
         launch("scheme_leapfrog", scheme_leapfrog_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
                static_cast<const Real*>(drho), rho_n_.data(), dt, g_);
+      if (dbc()) advance_walls(b_.rho.data(), dt);  // forward Euler
       return;
     }
     if (verlet()) {
@@ -426,12 +450,19 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       if (n_ > 0)
         launch("verlet", verlet_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(), v_n(), rho_n_.data(),
                static_cast<const Real*>(drho), dt, euler, g_);
+      if (dbc()) advance_walls(b_.rho.data(), dt);  // forward Euler
       ++verlet_count_;
       return;
     }
     if (n_ > 0)
       launch("symplectic_predict", symplectic_predict_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
              v_n(), rho_n_.data(), static_cast<const Real*>(drho), dt, g_);
+    if (dbc() && hp_.nb() > 0) {  // the walls' midpoint rule, as the CPU backend's
+      if (wall_rho_n_.size() < hp_.nb()) wall_rho_n_.resize(hp_.nb());
+      GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(wall_rho_n_.data(), b_.rho.data(), hp_.nb() * sizeof(Real),
+                                         cudaMemcpyDeviceToDevice, stream));
+      advance_walls(wall_rho_n_.data(), 0.5 * dt);
+    }
     this->clock_->mark(Phase::integrate);
     mid_step_ = true;  // the start values move with their particles (sort, migration)
     this->evaluate(0.0);
@@ -440,6 +471,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       launch("symplectic_correct", symplectic_correct_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
              v_n(), static_cast<const Real*>(rho_n_.data()), static_cast<const Real*>(continuity() ? drho_.data() : nullptr),
              dt, g_);
+    if (dbc()) advance_walls(wall_rho_n_.data(), dt);
   }
 
   void pull(unsigned flags) const override {
@@ -448,6 +480,10 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
           if (tag.flags & flags) download(host, dev, size_t(n_), stream);
         },
         hp_.f, f_);
+    if (dbc() && (flags & (kSaved | kSnapshot))) {  // a dynamic wall's density and pressure change on the device
+      download(hp_.b.rho, b_.rho, hp_.nb(), stream);
+      download(hp_.b.p, b_.p, hp_.nb(), stream);
+    }
     GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
   }
   void push() override {
@@ -711,6 +747,8 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   DeviceBuffer<Real> drho_, rho_n_, rho_tmp_;  // drho/dt; a symplectic step's start density, its reorder copy
   DeviceBuffer<Vel> v_n_[D], v_tmp_[D];        // and start velocity
   DeviceBuffer<Real> grad_[D];                 // Antuono's renormalised density gradient, per axis
+  DeviceBuffer<Real> wall_drho_, wall_rho_n_;  // dynamic walls: drho/dt; the density at a symplectic step's start
+  bool walls_ready_ = false;                   // dynamic walls: their first density has been set
   std::unique_ptr<CudaFrameSource<P, D>> frames_;  // last: it goes first
 };
 

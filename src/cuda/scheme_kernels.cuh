@@ -9,6 +9,7 @@
 
 #include "core/hd.hpp"
 #include "core/integrate.hpp"
+#include "core/physics/dynamic_walls.hpp"
 #include "core/physics/scheme_gather.hpp"
 #include "cuda/cuda_kernels.cuh"
 
@@ -64,6 +65,28 @@ __global__ void __launch_bounds__(kBlockPair)
   if (i >= f.n) return;
   const auto Gi = gradient_of<P, D, K>(i, f, fc, g, kern, mass);
   for (int d = 0; d < D; ++d) G.d[d][i] = Gi[d];
+}
+
+// Dynamic walls (core/physics/dynamic_walls.hpp): the first density (first), the pressure and
+// drho/dt of each wall particle.
+template <class P, int D, class K>
+__global__ void __launch_bounds__(kBlockPair)
+    wall_pass_kernel(BoundaryView<P, D> w, FluidView<P, D> f, CellTable fc, GridFrame<D> g, K kern,
+                     SchemeTerms<typename P::Real, D> k, typename P::Real* wall_drho, bool first) {
+  const int b = blockIdx.x * blockDim.x + threadIdx.x;
+  if (b >= w.n) return;
+  if (first) w.rho[b] = wall_initial_density_of<P, D, K>(b, w, f, fc, g, kern, k);
+  w.p[b] = k.eos.pressure(w.rho[b]);
+  wall_drho[b] = wall_continuity_of<P, D, K>(b, w, f, fc, g, kern, k);
+}
+
+// The walls' density over dt from rho_start (rho_start may be w.rho itself).
+template <class P, int D>
+__global__ void advance_walls_kernel(BoundaryView<P, D> w, const typename P::Real* rho_start,
+                                     const typename P::Real* wall_drho, typename P::Real dt,
+                                     typename P::Real rho0) {
+  const int b = blockIdx.x * blockDim.x + threadIdx.x;
+  if (b < w.n) w.rho[b] = advance_wall_density(rho_start[b], wall_drho[b], dt, rho0);
 }
 
 // Leapfrog's second half kick and drift, and a continuity density's second half kick (its drho/dt

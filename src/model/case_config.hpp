@@ -70,6 +70,7 @@ struct SchemeSpec {
   IntegratorKind integrator = IntegratorKind::leapfrog;
   int verlet_every = 40;
   TimeStepKind time_step = TimeStepKind::monaghan;
+  WallKind walls = WallKind::repulsive;
 };
 
 struct TimeSpec {

@@ -58,6 +58,7 @@ struct HostParticles {
   // Fluid particles at the start (ids 0 .. n-1; boundary ids follow). Removed particles leave
   // gaps in the ids, so this is not nf().
   size_t n_fluid_initial = 0;
+  bool walls_have_state = false;  // dynamic walls: their rho and p are written to snapshots
 
   size_t nf() const { return f.size(); }
   size_t nb() const { return b.size(); }
@@ -100,7 +101,10 @@ struct HostParticles {
       P::template store<D>(bv.x, bv.cell, int(i), P::template from_double<D>(xd, g));
       bv.lin[i] = 0;
       bv.id[i] = s.boundary_id.empty() ? uint32_t(n + i) : s.boundary_id[i];
+      bv.rho[i] = Real(s.physics.rho0);  // dynamic walls: set from the fluid at the first evaluation
+      bv.p[i] = Real(0);
     }
+    walls_have_state = s.physics.walls == WallKind::dbc;
   }
 
   // The particles this process owns (all of them in a single process): fluid, then boundary
@@ -144,6 +148,10 @@ struct HostParticles {
       const int32_t i = boundary[k];
       const auto xd = P::to_double(P::template load<D>(bv.x, bv.cell, i), g);
       for (int d = 0; d < D; ++d) out.pos[3 * (n + k) + d] = xd[d];
+      if (walls_have_state) {  // else rho0 and 0, as the paper's walls have always been written
+        out.rho[n + k] = double(bv.rho[i]);
+        out.p[n + k] = double(bv.p[i]);
+      }
       out.id[n + k] = bv.id[i];
       out.type[n + k] = 1;
     }
@@ -295,7 +303,8 @@ struct HostParticles {
     for (uint32_t id : lf.id)
       if (id >= n_fluid_initial || seen[id]++)
         throw std::runtime_error(fmt::format("checkpoint: fluid particle id {} is out of range or repeated", id));
-    resize_fields(lf, n);  // fields that are not saved (the ghost flag): fresh
+    resize_fields(lf, n);  // fields that are not saved (the ghost flag; a wall's pressure): fresh
+    resize_fields(lb, m);
     f = std::move(lf);
     b = std::move(lb);
   }

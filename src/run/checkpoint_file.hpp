@@ -14,7 +14,7 @@
 
 namespace gridsph {
 
-inline constexpr uint32_t kCheckpointFormat = 2;
+inline constexpr uint32_t kCheckpointFormat = 3;  // 3: the boundary particles' density
 
 // The loop's own state, saved with the solver's so a resumed run continues exactly.
 struct LoopState {

@@ -25,31 +25,6 @@ struct SchemeCase {
   int dim;
 };
 
-// A still tank, water depth H = 0.1 m (2D: 0.2 m wide; 3D: 0.1 x 0.06 m), with the [scheme] keys
-// given (the case reader sets the mass, the cell size and, for a continuity density, the
-// hydrostatic initial density).
-SolverSetup still_tank(int dim, const std::string& scheme, double dx) {
-  const double H = 0.1, L = dim == 2 ? 0.2 : 0.1, W = 0.06;
-  auto v = [&](double x, double y, double z) {
-    std::ostringstream o;
-    o.precision(17);
-    o << "[" << x << ", " << y;
-    if (dim == 3) o << ", " << z;
-    o << "]";
-    return o.str();
-  };
-  const double top = 1.5 * H;
-  std::ostringstream t;
-  t.precision(17);
-  t << "[case]\nname = \"still\"\ndimension = " << dim << "\n[domain]\nmin = " << v(-0.05, -0.05, -0.05)
-    << "\nmax = " << (dim == 2 ? v(L + 0.05, top + 0.05, 0) : v(L + 0.05, W + 0.05, top + 0.05))
-    << "\n[resolution]\ndx = " << dx << "\nh_factor = 1.3\n[[fluid]]\nmin = " << v(0, 0, 0)
-    << "\nmax = " << (dim == 2 ? v(L, H, 0) : v(L, W, H)) << "\n[tank]\nmin = " << v(0, 0, 0)
-    << "\nmax = " << (dim == 2 ? v(L, top, 0) : v(L, W, top)) << "\n[time]\nt_end = 1\n[scheme]\n" << scheme
-    << "\n";
-  return build_setup(read_case_string(t.str(), "<still tank>"));
-}
-
 const char* const kModern = "preset = \"modern\"";
 
 // Runs the solver to t_end with the stable dt; then one more pass so that densities and
@@ -129,6 +104,9 @@ TEST(SchemeOptions, EveryOptionIsThreadCountIndependentAndResumesBitForBit) {
       "kernel = \"wendland_c2\"",                               // the paper's scheme with another kernel
       "kernel = \"quintic\"\nintegrator = \"symplectic\"",  // summation density, symplectic
       "preset = \"modern\"\ndensity = \"summation\"\ndiffusion = \"none\"",
+      "preset = \"modern\"\nwalls = \"dbc\"",                                  // symplectic: the walls' midpoint rule
+      "preset = \"modern\"\nwalls = \"dbc\"\nintegrator = \"verlet\"\nverlet_every = 7",  // forward Euler
+      "walls = \"dbc\"",                                                     // the paper's scheme with dynamic walls
   };
   for (size_t o = 0; o < options.size(); ++o) {
     const SolverSetup s = still_tank(2, options[o], 0.01);
@@ -205,6 +183,8 @@ const std::vector<std::string>& cuda_options() {
       "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",
       "preset = \"modern\"\nintegrator = \"leapfrog\"",
       "kernel = \"wendland_c2\"",  // summation density, leapfrog
+      "preset = \"modern\"\nwalls = \"dbc\"",
+      "walls = \"dbc\"",  // leapfrog, summation
   };
   return o;
 }
@@ -242,7 +222,7 @@ TEST_P(SchemeOnCuda, MatchesTheCpuUnderEveryOption) {
 TEST_P(SchemeOnCuda, ResumesBitForBit) {
   const Combo c = GetParam();
   for (const char* scheme : {"preset = \"modern\"", "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",
-                             "preset = \"modern\"\nintegrator = \"leapfrog\""}) {
+                             "preset = \"modern\"\nintegrator = \"leapfrog\"", "preset = \"modern\"\nwalls = \"dbc\""}) {
   SCOPED_TRACE(scheme);
   const SolverSetup s = dam_break_with(scheme);
   auto run = [&](Solver& solver, int steps) {

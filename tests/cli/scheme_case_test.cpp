@@ -62,6 +62,7 @@ void expect_same(const SchemeSpec& a, const SchemeSpec& b) {
   EXPECT_EQ(a.integrator, b.integrator);
   EXPECT_EQ(a.verlet_every, b.verlet_every);
   EXPECT_EQ(a.time_step, b.time_step);
+  EXPECT_EQ(a.walls, b.walls);
 }
 
 // Reads base + scheme, expects an InputError naming `key` whose text contains every part.
@@ -220,7 +221,7 @@ TEST(SchemeCase, SchemaKeysComeFromTheDescriptor) {
   ASSERT_EQ(s->keys.size(), keys.size());
   for (size_t i = 0; i < keys.size(); ++i) EXPECT_STREQ(s->keys[i], keys[i]);
   EXPECT_STREQ(s->keys[0], "preset");
-  EXPECT_EQ(keys.size(), 10u);
+  EXPECT_EQ(keys.size(), 11u);
 }
 
 TEST(SchemeCase, ReadmeHasTheGeneratedTable) {

@@ -368,6 +368,15 @@ def test_a_grid_too_small_for_the_ranks_is_refused():
     assert not os.path.exists(os.path.join(TMP, "refused", "run.json"))
 
 
+def test_dynamic_walls_are_refused_under_mpirun():
+    # their density is not exchanged between processes yet: refused before anything runs
+    out = os.path.join(TMP, "dbc_refused")
+    r = mpirun(2, ["run", "--out", out, "--quiet", "--set", 'scheme.preset="modern"', "--set", 'scheme.walls="dbc"'])
+    assert r.returncode == 2 and "scheme.walls" in r.stderr and "one process" in r.stderr, (r.returncode,
+                                                                                          r.stderr[-2000:])
+    assert not os.path.exists(os.path.join(out, "run.json"))
+
+
 if __name__ == "__main__":
     names = [n for n in sorted(globals()) if n.startswith("test_")]
     if len(sys.argv) > 1:

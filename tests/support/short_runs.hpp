@@ -1,6 +1,7 @@
 #pragma once
 // Small cases and short fixed-step runs shared by the solver tests.
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,31 @@ output_interval = 0.01
     s.insert(s.find("output_interval"), buf);
   }
   return s;
+}
+
+// A still tank, water depth H = 0.1 m (2D: 0.2 m wide; 3D: 0.1 x 0.06 m), with the [scheme] keys
+// given (the case reader sets the mass, the cell size and, for a continuity density, the
+// hydrostatic initial density).
+inline SolverSetup still_tank(int dim, const std::string& scheme, double dx) {
+  const double H = 0.1, L = dim == 2 ? 0.2 : 0.1, W = 0.06;
+  auto v = [&](double x, double y, double z) {
+    std::ostringstream o;
+    o.precision(17);
+    o << "[" << x << ", " << y;
+    if (dim == 3) o << ", " << z;
+    o << "]";
+    return o.str();
+  };
+  const double top = 1.5 * H;
+  std::ostringstream t;
+  t.precision(17);
+  t << "[case]\nname = \"still\"\ndimension = " << dim << "\n[domain]\nmin = " << v(-0.05, -0.05, -0.05)
+    << "\nmax = " << (dim == 2 ? v(L + 0.05, top + 0.05, 0) : v(L + 0.05, W + 0.05, top + 0.05))
+    << "\n[resolution]\ndx = " << dx << "\nh_factor = 1.3\n[[fluid]]\nmin = " << v(0, 0, 0)
+    << "\nmax = " << (dim == 2 ? v(L, H, 0) : v(L, W, H)) << "\n[tank]\nmin = " << v(0, 0, 0)
+    << "\nmax = " << (dim == 2 ? v(L, top, 0) : v(L, W, top)) << "\n[time]\nt_end = 1\n[scheme]\n" << scheme
+    << "\n";
+  return build_setup(read_case_string(t.str(), "<still tank>"));
 }
 
 // Runs `steps` steps with dt fixed_dt (> 0) or the stable one, and returns the state.

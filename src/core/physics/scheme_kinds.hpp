@@ -20,5 +20,10 @@ enum class ViscosityKind : int { artificial, laminar };
 enum class IntegratorKind : int { leapfrog, symplectic, verlet };
 // The time-step bound: Monaghan (1992), as the paper; or DualSPHysics' force and viscous bounds.
 enum class TimeStepKind : int { monaghan, dualsphysics };
+// The wall model: the paper's fixed boundary particles, which mirror the fluid particle next to
+// them and repel it (Lennard-Jones); or dynamic boundary particles (DBC, Crespo et al. 2007, as
+// DualSPHysics): fixed particles with a density of their own from the continuity equation over
+// their fluid neighbours (never below rho0), and its pressure from the equation of state.
+enum class WallKind : int { repulsive, dbc };
 
 }  // namespace gridsph

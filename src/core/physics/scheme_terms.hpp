@@ -29,6 +29,10 @@
 // raises the density of a particle that approaches it (the pressure then pushes back, as
 // DualSPHysics' DBC does); the repulsive force stays; no diffusion against walls (DualSPHysics
 // switches DDT off there too: a wall's density is not a fluid's).
+//
+// A dynamic wall neighbour (scheme.walls = "dbc", core/physics/dynamic_walls.hpp) is at rest and
+// has its own density rho_j and pressure p_j: the momentum and viscosity terms are the fluid pair's
+// with v_j = 0, the continuity term the same m F (v_i . r_ij), and there is no repulsion.
 #include "core/boundary_force.hpp"
 #include "core/eos.hpp"
 #include "core/params.hpp"
@@ -50,6 +54,7 @@ struct SchemeTerms {
   T antuono;                    // 1 with Antuono's diffusion (then gdot = (G_i + G_j) . r_ij / 2), else 0
   T hyd1, hyd2;                 // H(x) = hyd1 x + hyd2 x^2 (rho0/gamma, rho0 (1/gamma)(1/gamma - 1)/2)
   T wall_visc;                  // 1: viscosity also against wall particles
+  T dbc;                        // 1: dynamic walls (their own density and pressure), 0: repulsive
   WallRepulsion<T> wall;
   TaitEos<T> eos;
   Vec<D, T> gravity;
@@ -75,6 +80,7 @@ struct SchemeTerms {
     s.hyd1 = T(p.rho0 * ig);
     s.hyd2 = T(p.rho0 * ig * (ig - 1) * 0.5);
     s.wall_visc = p.wall_viscosity ? T(1) : T(0);
+    s.dbc = p.walls == WallKind::dbc ? T(1) : T(0);
     s.wall = WallRepulsion<T>{T(p.wall_D), T(p.wall_r0 * p.wall_r0)};
     s.eos = TaitEos<T>{T(p.rho0), T(1.0 / p.rho0), T(p.B), T(p.c0), T(p.gamma), p.gamma == 7.0,
                        p.clamp_negative_pressure};
@@ -85,6 +91,8 @@ struct SchemeTerms {
   }
 
   GRIDSPH_HD_INLINE T hydrostatic(T x) const { return (hyd1 + hyd2 * x) * x; }
+  // How far a wall particle acts: the kernel's support, and the repulsion's range r0 beside it.
+  GRIDSPH_HD_INLINE T wall_reach2(T support2) const { return dbc != T(0) ? support2 : gmax(support2, wall.r0sq); }
 };
 
 // What one pair gives: s (acceleration of i: s r_ij + lam v_ij; of j: the negatives), drho (to
@@ -131,6 +139,22 @@ GRIDSPH_HD_INLINE SchemePair<T> scheme_wall_pair(const SchemeTerms<T, D>& k, T F
   const T pr_j = k.eos.clamp && pr_j_raw < T(0) ? T(0) : pr_j_raw;
   o.s = -k.mass * (pr_i + pr_j + pi_ij) * F + k.wall.factor(r2);
   o.lam = k.wall_visc != T(0) && k.laminar != T(0) ? k.laminar * F * r2 / ((r2 + k.eta2) * (rho_i + rho_i)) : T(0);
+  o.drho = k.mass * F * vr;
+  o.diff_i = o.diff_j = T(0);
+  o.abs_mu = F != T(0) ? (mu < T(0) ? -mu : mu) : T(0);
+  return o;
+}
+
+// One pair of a fluid particle i and a dynamic wall particle j (at rest, its own rho_j, p / rho^2
+// and c): vr = v_i . r_ij. Only s, lam (times v_i), drho and abs_mu are set.
+template <class T, int D>
+GRIDSPH_HD_INLINE SchemePair<T> scheme_dbc_pair(const SchemeTerms<T, D>& k, T F, T r2, T vr, T rho_i, T pr_i, T c_i,
+                                                T rho_j, T pr_j, T c_j) {
+  SchemePair<T> o;
+  const T mu = k.visc.mu(vr, r2);
+  const T pi_ij = k.wall_visc * k.visc.pi(vr, mu, T(0.5) * (c_i + c_j), T(0.5) * (rho_i + rho_j));
+  o.s = -k.mass * (pr_i + pr_j + pi_ij) * F;
+  o.lam = k.wall_visc != T(0) && k.laminar != T(0) ? k.laminar * F * r2 / ((r2 + k.eta2) * (rho_i + rho_j)) : T(0);
   o.drho = k.mass * F * vr;
   o.diff_i = o.diff_j = T(0);
   o.abs_mu = F != T(0) ? (mu < T(0) ? -mu : mu) : T(0);
