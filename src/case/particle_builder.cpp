@@ -1,5 +1,6 @@
 #include "case/particle_builder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 #include <unordered_map>
@@ -99,6 +100,27 @@ Points remove_near(const Points& fluid, const Points& boundary, int dim, double 
   return kept;
 }
 
+// mDBC's normals: the vector from a wall point to the nearest point of its wall's face. A tank
+// point (outside the inner box) to the nearest point of the inner box: along the axis of its
+// face, or at an edge or a corner to that edge or corner (the bisector on the diagonal). A point of
+// a solid wall box to its nearest face (at equal distances, the sum: the bisector).
+Vec3d tank_normal(const Vec3d& p, const Box& inner, int dim) {
+  Vec3d n{0, 0, 0};
+  for (int d = 0; d < dim; ++d) n[d] = std::clamp(p[d], inner.min[d], inner.max[d]) - p[d];
+  return n;
+}
+Vec3d box_normal(const Vec3d& p, const Box& b, int dim) {
+  double nearest = 1e300;
+  for (int d = 0; d < dim; ++d) nearest = std::min({nearest, p[d] - b.min[d], b.max[d] - p[d]});
+  Vec3d n{0, 0, 0};
+  const double tie = nearest * (1 + 1e-9) + 1e-15;
+  for (int d = 0; d < dim; ++d) {
+    if (p[d] - b.min[d] <= tie) n[d] -= p[d] - b.min[d];
+    if (b.max[d] - p[d] <= tie) n[d] += b.max[d] - p[d];
+  }
+  return n;
+}
+
 std::vector<double> flatten(const Points& pts, int dim, const Vec3d& origin) {
   std::vector<double> v;
   v.reserve(pts.size() * size_t(dim));
@@ -167,14 +189,21 @@ SolverSetup build_setup(const CaseConfig& c) {
   Points fluid, boundary;
   for (size_t i = 0; i < c.fluid.size(); ++i)
     fill_box(c.fluid[i], D, dx, std::vector<Box>(c.fluid.begin(), c.fluid.begin() + long(i)), fluid);
-  if (c.tank) fill_tank(*c.tank, tank_layers(c), D, dx, boundary);
-  for (size_t i = 0; i < c.walls.size(); ++i)
+  Points normal;  // per boundary point (mDBC)
+  if (c.tank) {
+    fill_tank(*c.tank, tank_layers(c), D, dx, boundary);
+    for (const Vec3d& q : boundary) normal.push_back(tank_normal(q, c.tank->inner, D));
+  }
+  for (size_t i = 0; i < c.walls.size(); ++i) {
     fill_box(c.walls[i], D, dx, std::vector<Box>(c.walls.begin(), c.walls.begin() + long(i)), boundary);
+    for (size_t k = normal.size(); k < boundary.size(); ++k) normal.push_back(box_normal(boundary[k], c.walls[i], D));
+  }
   fluid = remove_near(fluid, boundary, D, 0.5 * dx);
   if (fluid.empty())
     throw InputError(c.source, 0, "fluid", "", "no fluid particle is left (every one lies within dx/2 of a wall)");
   s.fluid_pos = flatten(fluid, D, c.origin);
   s.boundary_pos = flatten(boundary, D, c.origin);
+  s.boundary_normal = flatten(normal, D, Vec3d{0, 0, 0});
 
   // Cell grid over the domain, in absolute coordinates.
   // The kernel's support (2h, or 3h for the quintic) with the margin.
@@ -236,6 +265,7 @@ SolverSetup build_setup(const CaseConfig& c) {
   p.verlet_every = sc.verlet_every;
   p.time_step = sc.time_step;
   p.walls = sc.walls;
+  p.wall_slip = sc.wall_slip;
   // A continuity density starts from the hydrostatic column (a summation density is computed
   // from the positions: fluid_rho stays empty, rho0).
   if (sc.density == DensityKind::continuity) {

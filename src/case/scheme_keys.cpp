@@ -85,12 +85,19 @@ const KeyTable<SchemeSpec>& scheme_key_table() {
             "time-step bound: Monaghan (1992) as the paper, or DualSPHysics' force and viscous bounds",
             [](const SchemeSpec& s) { return ix(s.time_step); },
             [](SchemeSpec& s, double v) { s.time_step = as<TimeStepKind>(v); }},
-          K{"walls", KeyKind::choice, {"repulsive", "dbc"}, {"repulsive", "repulsive"}, {},
-            "wall model: the paper's fixed particles that mirror the fluid and repel it, or dynamic "
+          K{"walls", KeyKind::choice, {"repulsive", "dbc", "mdbc"}, {"repulsive", "repulsive"}, {},
+            "wall model: the paper's fixed particles that mirror the fluid and repel it; dynamic "
             "boundary particles (DBC, as DualSPHysics) with a density of their own from the continuity "
-            "equation (at least rho0) and the pressure of the EOS; one process only for now",
+            "equation (at least rho0) and the pressure of the EOS; or mDBC (English et al. 2022), the "
+            "density extrapolated from a ghost node mirrored into the fluid along each wall particle's "
+            "normal; one process only for now",
             [](const SchemeSpec& s) { return ix(s.walls); },
             [](SchemeSpec& s, double v) { s.walls = as<WallKind>(v); }},
+          K{"wall_slip", KeyKind::choice, {"free", "no_slip"}, {"free", "free"}, {},
+            "mdbc: the wall velocity, the ghost node's mirrored (free slip) or reversed (no slip: zero at the "
+            "wall face, with viscosity against the walls)",
+            [](const SchemeSpec& s) { return ix(s.wall_slip); },
+            [](SchemeSpec& s, double v) { s.wall_slip = as<WallSlip>(v); }},
       }};
   return t;
 }
@@ -134,6 +141,7 @@ std::string scheme_summary(const SchemeSpec& s) {
   if (s.viscosity == ViscosityKind::laminar) out += fmt::format(" (nu {:g} m^2/s)", s.nu);
   out += ", " + name(6, int(s.integrator)) + ", " + name(8, int(s.time_step)) + " time step";
   if (s.walls != WallKind::repulsive) out += ", " + name(9, int(s.walls)) + " walls";
+  if (s.walls == WallKind::mdbc) out += " (" + name(10, int(s.wall_slip)) + ")";
   if (!is_paper_scheme(s) && s.preset == "paper") out = "paper with changes" + out.substr(5);
   return out;
 }

@@ -36,6 +36,7 @@ struct PhysicsParams {
   int verlet_every = 40;         // Verlet: an Euler step every N steps
   TimeStepKind time_step = TimeStepKind::monaghan;
   WallKind walls = WallKind::repulsive;
+  WallSlip wall_slip = WallSlip::free;  // mdbc
 
   // The paper's scheme exactly: what every backend runs with its tuned passes.
   bool paper_scheme() const {

@@ -44,14 +44,19 @@ enum FieldFlag : unsigned {
 
 // Fixed boundary particles (sorted by cell once). rho and p are the wall's own density and
 // pressure under dynamic boundary conditions (scheme.walls = "dbc": rho is state, p follows from
-// it every evaluation); the repulsive walls leave them at rho0 and 0.
+// it every evaluation; "mdbc": both from the ghost node every evaluation); the repulsive walls
+// leave them at rho0 and 0. normal is the vector from the particle to the nearest point of the wall's
+// face (mDBC's ghost node lies at x + 2 normal), from the case geometry; v the velocity mDBC gives the
+// wall particle (0 otherwise).
 #define GRIDSPH_BOUNDARY_FIELDS(X)                                   \
   X(x, Coord, true, kSaved | kSnapshot | kHalo)                      \
   X(cell, int32_t, true, kSaved | kSnapshot | kCellRelative | kHalo) \
   X(lin, int32_t, false, kSaved)                                     \
   X(id, uint32_t, false, kSaved | kSnapshot | kHalo)                 \
   X(rho, Real, false, kSaved | kSnapshot)                            \
-  X(p, Real, false, kSnapshot)
+  X(p, Real, false, kSnapshot)                                       \
+  X(normal, Real, true, kSaved | kSnapshot)                          \
+  X(v, Vel, true, kSnapshot)
 
 // The member type of a field: T[D] for a vector field, T for a scalar one (T is a pointer in a
 // view, an array in storage).

@@ -230,7 +230,7 @@ class CpuSolver final : public SolverBase<P, D> {
   bool continuity() const { return phys_.density == DensityKind::continuity; }
   bool verlet() const { return !paper_ && phys_.integrator == IntegratorKind::verlet; }
   bool antuono() const { return continuity() && phys_.diffusion == DiffusionKind::antuono; }
-  bool dbc() const { return phys_.walls == WallKind::dbc; }
+  bool dynamic_walls() const { return phys_.walls != WallKind::repulsive; }  // walls with a density to integrate (dbc, mdbc)
   bool leapfrog_continuity() const {
     return !paper_ && phys_.integrator == IntegratorKind::leapfrog && continuity();
   }
@@ -324,7 +324,7 @@ class CpuSolver final : public SolverBase<P, D> {
       gradient_pass();
       for (int d = 0; d < D; ++d) G.d[d] = grad_[d].data();
     }
-    if (dbc()) wall_pass();
+    if (dynamic_walls()) wall_pass();
     with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
       auto sums = [&](int t) {
         cpu::for_share_layers<D>(g_, fstart_.data(), ws, part_, t, [&](int i, const auto& rows) {
@@ -364,10 +364,11 @@ class CpuSolver final : public SolverBase<P, D> {
     return out;
   }
 
-  // Dynamic walls (core/physics/dynamic_walls.hpp): on a run's first evaluation their density
-  // from the hydrostatic fluid around them, then every evaluation their pressure (what the pair
-  // sweep reads) and drho/dt, each wall particle a gather of its own (any thread count: the same
-  // bits).
+  // Dynamic walls (core/physics/dynamic_walls.hpp), each wall particle a gather of its own (any
+  // thread count: the same bits). dbc: on a run's first evaluation their density from the
+  // hydrostatic fluid around them, then every evaluation their pressure (what the pair sweep
+  // reads) and drho/dt. mdbc: every evaluation their density and velocity from the ghost node,
+  // and the pressure.
   void wall_pass() {
     const auto f = hp_.fluid_view();
     const auto w = hp_.boundary_view();
@@ -377,10 +378,16 @@ class CpuSolver final : public SolverBase<P, D> {
     const auto k = st_;
     const GridFrame<D> g = g_;
     const bool first = !walls_ready_;
+    const bool mdbc = phys_.walls == WallKind::mdbc, no_slip = phys_.wall_slip == WallSlip::no_slip;
     with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
 #pragma omp parallel for schedule(static) num_threads(threads_)
       for (int b = 0; b < w.n; ++b) {
         if (first) w.rho[b] = wall_initial_density_of<P, D>(b, w, f, fc, g, kern, k);
+        if (mdbc) {
+          const auto s = mdbc_state_of<P, D>(b, w, f, fc, g, kern, k, no_slip);
+          if (s.submerged) w.rho[b] = s.rho;
+          for (int d = 0; d < D; ++d) w.v[d][b] = s.v[d];  // at rest when not submerged
+        }
         w.p[b] = k.eos.pressure(w.rho[b]);
         wd[b] = wall_continuity_of<P, D>(b, w, f, fc, g, kern, k);
       }
@@ -452,7 +459,7 @@ class CpuSolver final : public SolverBase<P, D> {
           last[i] = drho[i];
         }
       });
-      if (dbc()) advance_walls(hp_.boundary_view().rho, dt);  // forward Euler
+      if (dynamic_walls()) advance_walls(hp_.boundary_view().rho, dt);  // forward Euler
       return;
     }
     if (verlet()) {
@@ -464,7 +471,7 @@ class CpuSolver final : public SolverBase<P, D> {
       for_each_particle([&](int i) {
         if (!f.ghost[i]) verlet_step<P, D>(i, f, vo, ro, drho, dt, euler, g);  // ghosts: dropped next step
       });
-      if (dbc()) advance_walls(hp_.boundary_view().rho, dt);  // forward Euler
+      if (dynamic_walls()) advance_walls(hp_.boundary_view().rho, dt);  // forward Euler
       ++verlet_count_;
       return;
     }
@@ -478,7 +485,7 @@ class CpuSolver final : public SolverBase<P, D> {
       for_each_particle([&](int i) {
         if (!f.ghost[i]) symplectic_predict<P, D>(i, f, vn, rn, drho, dt, g);  // ghosts: remade of the predicted
       });
-      if (dbc()) {  // the walls' midpoint rule: to the half step at the start's rate, then the step at the half's
+      if (dynamic_walls()) {  // the walls' midpoint rule: to the half step at the start's rate, then the step at the half's
         const auto w = hp_.boundary_view();
         wall_rho_n_.assign(w.rho, w.rho + w.n);
         advance_walls(wall_rho_n_.data(), 0.5 * dt);
@@ -496,7 +503,7 @@ class CpuSolver final : public SolverBase<P, D> {
     for_each_particle([&](int i) {
       if (!f.ghost[i]) symplectic_correct<P, D>(i, f, vn, rn, dr, dt, g);
     });
-    if (dbc()) advance_walls(wall_rho_n_.data(), dt);
+    if (dynamic_walls()) advance_walls(wall_rho_n_.data(), dt);
   }
 
   // body(i) for every fluid particle, each thread over its share (the same particles in every

@@ -293,7 +293,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       gradient_pass();
       for (int d = 0; d < D; ++d) G.d[d] = grad_[d].data();
     }
-    if (dbc()) wall_pass();
+    if (dynamic_walls()) wall_pass();
     if (n > 0) {
       const CellTable fc{fstart_.data()}, bc{bstart_dev_.data()};
       if (paper_) {
@@ -333,7 +333,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   bool continuity() const { return phys_.density == DensityKind::continuity; }
   bool verlet() const { return !paper_ && phys_.integrator == IntegratorKind::verlet; }
   bool antuono() const { return !paper_ && continuity() && phys_.diffusion == DiffusionKind::antuono; }
-  bool dbc() const { return phys_.walls == WallKind::dbc; }
+  bool dynamic_walls() const { return phys_.walls != WallKind::repulsive; }  // walls with a density to integrate (dbc, mdbc)
 
   // Dynamic walls, as the CPU backend's wall_pass: the first density on a run's first evaluation,
   // then the pressure and drho/dt of every wall particle.
@@ -344,7 +344,8 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     const CellTable fc{fstart_.data()};
     with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
       launch("wall_pass", wall_pass_kernel<P, D, decltype(kern)>, blocks_for(nb, kBlockPair), kBlockPair, stream,
-             b_.view(), fluid(), fc, g_, kern, st_, wall_drho_.data(), !walls_ready_);
+             b_.view(), fluid(), fc, g_, kern, st_, wall_drho_.data(), !walls_ready_, phys_.walls == WallKind::mdbc,
+             phys_.wall_slip == WallSlip::no_slip);
     });
     walls_ready_ = true;
   }
@@ -442,7 +443,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       if (n_ > 0)
         launch("scheme_leapfrog", scheme_leapfrog_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
                static_cast<const Real*>(drho), rho_n_.data(), dt, g_);
-      if (dbc()) advance_walls(b_.rho.data(), dt);  // forward Euler
+      if (dynamic_walls()) advance_walls(b_.rho.data(), dt);  // forward Euler
       return;
     }
     if (verlet()) {
@@ -450,14 +451,14 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       if (n_ > 0)
         launch("verlet", verlet_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(), v_n(), rho_n_.data(),
                static_cast<const Real*>(drho), dt, euler, g_);
-      if (dbc()) advance_walls(b_.rho.data(), dt);  // forward Euler
+      if (dynamic_walls()) advance_walls(b_.rho.data(), dt);  // forward Euler
       ++verlet_count_;
       return;
     }
     if (n_ > 0)
       launch("symplectic_predict", symplectic_predict_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
              v_n(), rho_n_.data(), static_cast<const Real*>(drho), dt, g_);
-    if (dbc() && hp_.nb() > 0) {  // the walls' midpoint rule, as the CPU backend's
+    if (dynamic_walls() && hp_.nb() > 0) {  // the walls' midpoint rule, as the CPU backend's
       if (wall_rho_n_.size() < hp_.nb()) wall_rho_n_.resize(hp_.nb());
       GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(wall_rho_n_.data(), b_.rho.data(), hp_.nb() * sizeof(Real),
                                          cudaMemcpyDeviceToDevice, stream));
@@ -471,7 +472,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       launch("symplectic_correct", symplectic_correct_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
              v_n(), static_cast<const Real*>(rho_n_.data()), static_cast<const Real*>(continuity() ? drho_.data() : nullptr),
              dt, g_);
-    if (dbc()) advance_walls(wall_rho_n_.data(), dt);
+    if (dynamic_walls()) advance_walls(wall_rho_n_.data(), dt);
   }
 
   void pull(unsigned flags) const override {
@@ -480,9 +481,11 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
           if (tag.flags & flags) download(host, dev, size_t(n_), stream);
         },
         hp_.f, f_);
-    if (dbc() && (flags & (kSaved | kSnapshot))) {  // a dynamic wall's density and pressure change on the device
+    if (phys_.walls != WallKind::repulsive && (flags & (kSaved | kSnapshot))) {
+      // a dynamic wall's density, pressure and (mdbc) velocity change on the device
       download(hp_.b.rho, b_.rho, hp_.nb(), stream);
       download(hp_.b.p, b_.p, hp_.nb(), stream);
+      for (int d = 0; d < D; ++d) download(hp_.b.v[d], b_.v[d], hp_.nb(), stream);
     }
     GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
   }

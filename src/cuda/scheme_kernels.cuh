@@ -67,15 +67,21 @@ __global__ void __launch_bounds__(kBlockPair)
   for (int d = 0; d < D; ++d) G.d[d][i] = Gi[d];
 }
 
-// Dynamic walls (core/physics/dynamic_walls.hpp): the first density (first), the pressure and
-// drho/dt of each wall particle.
+// Dynamic walls (core/physics/dynamic_walls.hpp): the first density (first), mDBC's density and
+// velocity (mdbc), the pressure and drho/dt of each wall particle.
 template <class P, int D, class K>
 __global__ void __launch_bounds__(kBlockPair)
     wall_pass_kernel(BoundaryView<P, D> w, FluidView<P, D> f, CellTable fc, GridFrame<D> g, K kern,
-                     SchemeTerms<typename P::Real, D> k, typename P::Real* wall_drho, bool first) {
+                     SchemeTerms<typename P::Real, D> k, typename P::Real* wall_drho, bool first, bool mdbc,
+                     bool no_slip) {
   const int b = blockIdx.x * blockDim.x + threadIdx.x;
   if (b >= w.n) return;
   if (first) w.rho[b] = wall_initial_density_of<P, D, K>(b, w, f, fc, g, kern, k);
+  if (mdbc) {
+    const auto s = mdbc_state_of<P, D, K>(b, w, f, fc, g, kern, k, no_slip);
+    if (s.submerged) w.rho[b] = s.rho;
+    for (int d = 0; d < D; ++d) w.v[d][b] = s.v[d];
+  }
   w.p[b] = k.eos.pressure(w.rho[b]);
   wall_drho[b] = wall_continuity_of<P, D, K>(b, w, f, fc, g, kern, k);
 }

@@ -71,6 +71,7 @@ struct SchemeSpec {
   int verlet_every = 40;
   TimeStepKind time_step = TimeStepKind::monaghan;
   WallKind walls = WallKind::repulsive;
+  WallSlip wall_slip = WallSlip::free;
 };
 
 struct TimeSpec {

@@ -22,6 +22,9 @@ struct SolverSetup {
   std::vector<double> fluid_pos;      // dim values per fluid particle [m]
   std::vector<double> fluid_vel;      // dim values per fluid particle [m/s]; empty: at rest
   std::vector<double> boundary_pos;   // dim values per boundary particle [m]
+  // dim values per boundary particle: the vector to the nearest point of its wall's face [m]
+  // (mDBC's ghost node is at x + 2 n); empty: zero.
+  std::vector<double> boundary_normal;
   // Initial density per fluid particle (continuity density: the hydrostatic column) [kg/m^D];
   // empty: rho0 (a summation density is computed from positions anyway).
   std::vector<double> fluid_rho;

@@ -65,6 +65,9 @@ SolverSetup share_of(const SolverSetup& w, const Decomposition& dec, int rank) {
     const double* x = &w.boundary_pos[i * size_t(D)];
     if (!inside(w, x, held_lo, held_hi)) continue;
     s.boundary_pos.insert(s.boundary_pos.end(), x, x + D);
+    if (!w.boundary_normal.empty())
+      s.boundary_normal.insert(s.boundary_normal.end(), &w.boundary_normal[i * size_t(D)],
+                               &w.boundary_normal[i * size_t(D)] + D);
     s.boundary_id.push_back(w.boundary_id.empty() ? uint32_t(w.n_fluid() + i) : w.boundary_id[i]);
   }
   return s;

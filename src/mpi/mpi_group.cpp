@@ -28,8 +28,8 @@ SolverSetup MpiGroup::share(const Decomposition& dec) const {
 
 SolverSetup MpiGroup::local_setup(const SolverSetup& whole) {
   // Every process refuses alike (the same setup), so all of them stop with exit 2.
-  if (comm_.size() > 1 && whole.physics.walls == WallKind::dbc)
-    throw InputError("[scheme]", 0, "scheme.walls", "\"dbc\"",
+  if (comm_.size() > 1 && whole.physics.walls != WallKind::repulsive)
+    throw InputError("[scheme]", 0, "scheme.walls", whole.physics.walls == WallKind::dbc ? "\"dbc\"" : "\"mdbc\"",
                      "dynamic walls run on one process only for now (a wall particle next to another process's "
                      "cells needs its density from there, which the exchange does not send yet); run without "
                      "mpirun, or with scheme.walls = \"repulsive\"");

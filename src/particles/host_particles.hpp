@@ -103,8 +103,12 @@ struct HostParticles {
       bv.id[i] = s.boundary_id.empty() ? uint32_t(n + i) : s.boundary_id[i];
       bv.rho[i] = Real(s.physics.rho0);  // dynamic walls: set from the fluid at the first evaluation
       bv.p[i] = Real(0);
+      for (int d = 0; d < D; ++d) {
+        bv.normal[d][i] = s.boundary_normal.empty() ? Real(0) : Real(s.boundary_normal[i * D + d]);
+        bv.v[d][i] = Vel(0);
+      }
     }
-    walls_have_state = s.physics.walls == WallKind::dbc;
+    walls_have_state = s.physics.walls != WallKind::repulsive;
   }
 
   // The particles this process owns (all of them in a single process): fluid, then boundary
@@ -151,6 +155,7 @@ struct HostParticles {
       if (walls_have_state) {  // else rho0 and 0, as the paper's walls have always been written
         out.rho[n + k] = double(bv.rho[i]);
         out.p[n + k] = double(bv.p[i]);
+        for (int d = 0; d < D; ++d) out.vel[3 * (n + k) + d] = double(bv.v[d][i]);
       }
       out.id[n + k] = bv.id[i];
       out.type[n + k] = 1;

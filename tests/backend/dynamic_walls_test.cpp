@@ -29,6 +29,33 @@ std::vector<std::pair<double, double>> wall_pressures(const Snapshot& s, Pick pi
   return out;
 }
 
+// The normals of the tank's wall particles (mDBC's ghost nodes lie at x + 2 n): on a face, along
+// its axis to the face; at a corner, to the corner point (the bisector on the diagonal).
+TEST(DynamicWalls, TankNormalsPointToTheNearestPointOfTheFace) {
+  const double dx = 0.01, L = 0.2;
+  const SolverSetup s = still_tank(2, "preset = \"modern\"\nwalls = \"mdbc\"", dx);
+  ASSERT_EQ(s.boundary_normal.size(), s.boundary_pos.size());
+  int corners = 0, faces = 0;
+  for (size_t i = 0; i < s.n_boundary(); ++i) {
+    const double x = s.boundary_pos[2 * i], z = s.boundary_pos[2 * i + 1];
+    const double nx = s.boundary_normal[2 * i], nz = s.boundary_normal[2 * i + 1];
+    const double qx = std::clamp(x, 0.0, L), qz = std::max(z, 0.0);
+    EXPECT_NEAR(nx, qx - x, 1e-12) << x << " " << z;
+    EXPECT_NEAR(nz, qz - z, 1e-12) << x << " " << z;
+    if (x < 0 && z < 0) {
+      ++corners;
+      if (std::abs(x - z) < 1e-9) EXPECT_NEAR(nx, nz, 1e-12);  // the diagonal: the bisector
+    } else if (z < 0 && x > 0 && x < L) {
+      ++faces;
+      EXPECT_EQ(nx, 0.0);
+      EXPECT_GT(nz, 0.0);
+      EXPECT_NEAR(std::fmod(nz / dx, 1.0), 0.5, 1e-9);  // (k + 1/2) dx to the face
+    }
+  }
+  EXPECT_GT(corners, 0);
+  EXPECT_GT(faces, 0);
+}
+
 // The bottom wall's first layer, away from the side walls: its first density is the hydrostatic
 // one of the water above it (within 1 % of rho0 g (H - z)), and the repulsive walls' snapshot
 // values are untouched (rho0, 0).
@@ -57,9 +84,15 @@ TEST(DynamicWalls, StartWithTheHydrostaticPressureOfTheWaterBesideThem) {
 
 // 0.5 s of still water: the side walls' first layer at five depths against rho0 g (H - z), the
 // gap between the fluid and the walls, and the residual motion.
-TEST(DynamicWalls, HoldStillWaterWithItsHydrostaticWallPressure) {
+struct StillWaterWalls {
+  const char* walls;
+  double worst;  // the largest relative error of a band's wall pressure allowed
+};
+class DynamicWallsStill : public ::testing::TestWithParam<StillWaterWalls> {};
+
+TEST_P(DynamicWallsStill, HoldStillWaterWithItsHydrostaticWallPressure) {
   const double dx = 0.005, L = 0.2;
-  const SolverSetup s = still_tank(2, "preset = \"modern\"\nwalls = \"dbc\"", dx);
+  const SolverSetup s = still_tank(2, std::string("preset = \"modern\"\nwalls = \"") + GetParam().walls + "\"", dx);
   for (const std::string mode : {"grid"}) {  // double: the same to 1e-3 (measured)
     SolverSetup c = s;
     auto solver = make_solver(c, "cpu", mode);
@@ -76,13 +109,11 @@ TEST(DynamicWalls, HoldStillWaterWithItsHydrostaticWallPressure) {
         if (z >= z0 && z < z1) sum += p, expect += kRho0 * kG * (kH - z), ++n;
       ASSERT_GT(n, 0);
       const double err = (sum - expect) / expect;
-      std::printf("[ dbc still water ] %s: wall band %d (z %.3f-%.3f m): p / hydrostatic - 1 = %+.4f\n", mode.c_str(),
-                  band, z0, z1, err);
+      std::printf("[ %s still water ] %s: wall band %d (z %.3f-%.3f m): p / hydrostatic - 1 = %+.4f\n",
+                  GetParam().walls, mode.c_str(), band, z0, z1, err);
       if (band < 4) worst = std::max(worst, std::abs(err));  // the top band is the free surface's
     }
-    // Measured: +3 % to +10 % below the top band (dynamic walls are known to read high: the fluid
-    // stands off them by about half a dx, pushed by the wall's own pressure); mdbc is the cure.
-    EXPECT_LT(worst, 0.15) << mode;
+    EXPECT_LT(worst, GetParam().worst) << mode;
     // The gap: the fluid's nearest approach to the walls' inner faces (x = 0, x = L, z = 0).
     double gap = 1e9, vmax = 0;
     for (size_t i = 0; i < out.n_fluid; ++i) {
@@ -90,12 +121,19 @@ TEST(DynamicWalls, HoldStillWaterWithItsHydrostaticWallPressure) {
       gap = std::min({gap, x, L - x, z});
       vmax = std::max(vmax, std::hypot(out.vel[3 * i], out.vel[3 * i + 1]));
     }
-    std::printf("[ dbc still water ] %s: smallest distance to a wall face %.3f dx, largest speed %.4f m/s\n",
-                mode.c_str(), gap / dx, vmax);
+    std::printf("[ %s still water ] %s: smallest distance to a wall face %.3f dx, largest speed %.4f m/s\n",
+                GetParam().walls, mode.c_str(), gap / dx, vmax);
     EXPECT_GT(gap, 0.0) << mode;  // nothing inside a wall
     EXPECT_LT(vmax, 0.12 * std::sqrt(kG * kH)) << mode;
   }
 }
+
+// Measured below the top band: dbc +3 % to +10 % (dynamic walls are known to read high: the fluid
+// stands off them by about half a dx, pushed by the wall's own pressure), mdbc +3.5 % to +6.3 %
+// (the fluid's own pressure here is 2-3 % above hydrostatic: docs/results.md, still water).
+INSTANTIATE_TEST_SUITE_P(Cpu, DynamicWallsStill,
+                         ::testing::Values(StillWaterWalls{"dbc", 0.15}, StillWaterWalls{"mdbc", 0.09}),
+                         [](const auto& info) { return std::string(info.param.walls); });
 
 // A high dam break: a 5 m column, whose front hits the far wall at 10-11 m/s, in a tank 8 columns long and tall
 // enough that the run-up stays inside. After 2 s (the impact and the run-up) no fluid particle
@@ -111,11 +149,13 @@ std::string high_dam_break(int n, const std::string& scheme) {
   return t.str();
 }
 
-TEST(DynamicWalls, LetNothingThroughAHighDamBreak) {
+class DynamicWallsLeak : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(DynamicWallsLeak, LetNothingThroughAHighDamBreak) {
   const double a = 1.25, L = 8 * a;
   for (int n : {6, 10}) {
-    const SolverSetup s =
-        build_setup(read_case_string(high_dam_break(n, "preset = \"modern\"\nwalls = \"dbc\""), "<high dam break>"));
+    const SolverSetup s = build_setup(read_case_string(
+        high_dam_break(n, std::string("preset = \"modern\"\nwalls = \"") + GetParam() + "\""), "<high dam break>"));
     for (const auto& mode : all_modes()) {
       SCOPED_TRACE((::testing::Message() << mode << ", dx = a/" << n));
       auto solver = make_solver(s, "cpu", mode);
@@ -142,13 +182,16 @@ TEST(DynamicWalls, LetNothingThroughAHighDamBreak) {
         const double x = out.pos[3 * i], z = out.pos[3 * i + 1];
         if (!(x > 0 && x < L && z > 0)) ++outside;
       }
-      std::printf("[ dbc high dam break ] %s dx = a/%d: front speed up to %.1f m/s, run-up to %.1f m, %d fluid "
-                  "particles in or beyond a wall\n", mode.c_str(), n, vmax, reach, outside);
+      std::printf("[ %s high dam break ] %s dx = a/%d: front speed up to %.1f m/s, run-up to %.1f m, %d fluid "
+                  "particles in or beyond a wall\n", GetParam(), mode.c_str(), n, vmax, reach, outside);
       EXPECT_GT(vmax, 9.0);
       EXPECT_GT(reach, a);  // it has hit the far wall and climbed it (measured: 2.0 m at a/6, 6-7 m at a/10)
       EXPECT_EQ(outside, 0);
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Cpu, DynamicWallsLeak, ::testing::Values("dbc", "mdbc"),
+                         [](const auto& info) { return std::string(info.param); });
 
 }  // namespace

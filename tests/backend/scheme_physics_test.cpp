@@ -107,6 +107,8 @@ TEST(SchemeOptions, EveryOptionIsThreadCountIndependentAndResumesBitForBit) {
       "preset = \"modern\"\nwalls = \"dbc\"",                                  // symplectic: the walls' midpoint rule
       "preset = \"modern\"\nwalls = \"dbc\"\nintegrator = \"verlet\"\nverlet_every = 7",  // forward Euler
       "walls = \"dbc\"",                                                     // the paper's scheme with dynamic walls
+      "preset = \"modern\"\nwalls = \"mdbc\"",
+      "preset = \"modern\"\nwalls = \"mdbc\"\nwall_slip = \"no_slip\"\nviscosity = \"laminar\"\nnu = 1e-4",
   };
   for (size_t o = 0; o < options.size(); ++o) {
     const SolverSetup s = still_tank(2, options[o], 0.01);
@@ -185,6 +187,8 @@ const std::vector<std::string>& cuda_options() {
       "kernel = \"wendland_c2\"",  // summation density, leapfrog
       "preset = \"modern\"\nwalls = \"dbc\"",
       "walls = \"dbc\"",  // leapfrog, summation
+      "preset = \"modern\"\nwalls = \"mdbc\"",
+      "preset = \"modern\"\nwalls = \"mdbc\"\nwall_slip = \"no_slip\"\nviscosity = \"laminar\"\nnu = 1e-4",
   };
   return o;
 }
@@ -222,7 +226,8 @@ TEST_P(SchemeOnCuda, MatchesTheCpuUnderEveryOption) {
 TEST_P(SchemeOnCuda, ResumesBitForBit) {
   const Combo c = GetParam();
   for (const char* scheme : {"preset = \"modern\"", "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",
-                             "preset = \"modern\"\nintegrator = \"leapfrog\"", "preset = \"modern\"\nwalls = \"dbc\""}) {
+                             "preset = \"modern\"\nintegrator = \"leapfrog\"", "preset = \"modern\"\nwalls = \"dbc\"",
+                             "preset = \"modern\"\nwalls = \"mdbc\""}) {
   SCOPED_TRACE(scheme);
   const SolverSetup s = dam_break_with(scheme);
   auto run = [&](Solver& solver, int steps) {

@@ -63,6 +63,7 @@ void expect_same(const SchemeSpec& a, const SchemeSpec& b) {
   EXPECT_EQ(a.verlet_every, b.verlet_every);
   EXPECT_EQ(a.time_step, b.time_step);
   EXPECT_EQ(a.walls, b.walls);
+  EXPECT_EQ(a.wall_slip, b.wall_slip);
 }
 
 // Reads base + scheme, expects an InputError naming `key` whose text contains every part.
@@ -221,7 +222,7 @@ TEST(SchemeCase, SchemaKeysComeFromTheDescriptor) {
   ASSERT_EQ(s->keys.size(), keys.size());
   for (size_t i = 0; i < keys.size(); ++i) EXPECT_STREQ(s->keys[i], keys[i]);
   EXPECT_STREQ(s->keys[0], "preset");
-  EXPECT_EQ(keys.size(), 11u);
+  EXPECT_EQ(keys.size(), 12u);
 }
 
 TEST(SchemeCase, ReadmeHasTheGeneratedTable) {

@@ -67,18 +67,20 @@ GRIDSPH_HD SchemeForce<typename P::Real, D> scheme_force_of(int i, const FluidVi
   if (b.n > 0)
     for_each_near<P, D>(b, bc.start, g, ci, pos_i, k.wall_reach2(Real(kern.support2)), -1,
                         [&](int j, const auto& rij, Real r2) {
+      Real vij[D];
       Real vr = Real(0), gr = Real(0);
       for (int d = 0; d < D; ++d) {
-        vr += Real(v_i[d]) * rij[d];
+        vij[d] = Real(v_i[d] - b.v[d][j]);  // a repulsive or dbc wall's v is 0
+        vr += vij[d] * rij[d];
         gr += k.gravity[d] * rij[d];
       }
       const Real F = kern.grad_factor(r2);
       const Real rho_j = b.rho[j];
-      const auto t = k.dbc != Real(0)
+      const auto t = k.wall_state != Real(0)
                          ? scheme_dbc_pair<Real, D>(k, F, r2, vr, rho_i, pr_i, c_i, rho_j, pressure_term(rho_j, b.p[j]),
                                                     k.eos.sound_speed(rho_j))
                          : scheme_wall_pair<Real, D>(k, F, r2, vr, gr, rho_i, pr_i, c_i);
-      for (int d = 0; d < D; ++d) acc[d] += t.s * rij[d] + t.lam * Real(v_i[d]);
+      for (int d = 0; d < D; ++d) acc[d] += t.s * rij[d] + t.lam * vij[d];
       drho += t.drho;
       max_mu = gmax(max_mu, t.abs_mu);
     });

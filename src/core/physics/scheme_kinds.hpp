@@ -23,7 +23,12 @@ enum class TimeStepKind : int { monaghan, dualsphysics };
 // The wall model: the paper's fixed boundary particles, which mirror the fluid particle next to
 // them and repel it (Lennard-Jones); or dynamic boundary particles (DBC, Crespo et al. 2007, as
 // DualSPHysics): fixed particles with a density of their own from the continuity equation over
-// their fluid neighbours (never below rho0), and its pressure from the equation of state.
-enum class WallKind : int { repulsive, dbc };
+// their fluid neighbours (never below rho0), and its pressure from the equation of state; or
+// modified DBC (mDBC, English et al. 2022): the density extrapolated from a ghost node mirrored
+// into the fluid along the wall particle's normal, by a first-order consistent interpolation.
+enum class WallKind : int { repulsive, dbc, mdbc };
+// mDBC's wall velocity: the ghost node's, mirrored (free slip: tangential kept, normal reversed),
+// or reversed (no slip: zero at the wall face).
+enum class WallSlip : int { free, no_slip };
 
 }  // namespace gridsph

@@ -30,9 +30,10 @@
 // DualSPHysics' DBC does); the repulsive force stays; no diffusion against walls (DualSPHysics
 // switches DDT off there too: a wall's density is not a fluid's).
 //
-// A dynamic wall neighbour (scheme.walls = "dbc", core/physics/dynamic_walls.hpp) is at rest and
-// has its own density rho_j and pressure p_j: the momentum and viscosity terms are the fluid pair's
-// with v_j = 0, the continuity term the same m F (v_i . r_ij), and there is no repulsion.
+// A dynamic wall neighbour (scheme.walls = "dbc" or "mdbc", core/physics/dynamic_walls.hpp) has
+// its own density rho_j, pressure p_j and velocity v_j (0 for dbc, mDBC's slip velocity): the
+// momentum, viscosity and continuity terms are the fluid pair's, with no diffusion and no
+// repulsion.
 #include "core/boundary_force.hpp"
 #include "core/eos.hpp"
 #include "core/params.hpp"
@@ -54,8 +55,9 @@ struct SchemeTerms {
   T antuono;                    // 1 with Antuono's diffusion (then gdot = (G_i + G_j) . r_ij / 2), else 0
   T hyd1, hyd2;                 // H(x) = hyd1 x + hyd2 x^2 (rho0/gamma, rho0 (1/gamma)(1/gamma - 1)/2)
   T wall_visc;                  // 1: viscosity also against wall particles
-  T dbc;                        // 1: dynamic walls (their own density and pressure), 0: repulsive
+  T wall_state;                 // 1: dynamic walls (dbc, mdbc: their own density, pressure, velocity)
   WallRepulsion<T> wall;
+  WallRepulsion<T> backstop;    // mdbc: the repulsion within 0.75 dx only (D = 0 otherwise)
   TaitEos<T> eos;
   Vec<D, T> gravity;
   T dt_nu;                      // laminar viscosity's bound 0.125 h^2 / nu (1e30 without)
@@ -79,9 +81,13 @@ struct SchemeTerms {
     const double ig = 1.0 / p.gamma;
     s.hyd1 = T(p.rho0 * ig);
     s.hyd2 = T(p.rho0 * ig * (ig - 1) * 0.5);
-    s.wall_visc = p.wall_viscosity ? T(1) : T(0);
-    s.dbc = p.walls == WallKind::dbc ? T(1) : T(0);
+    // mDBC's no slip is a velocity for the viscous term: on against the walls
+    const bool no_slip = p.walls == WallKind::mdbc && p.wall_slip == WallSlip::no_slip;
+    s.wall_visc = p.wall_viscosity || no_slip ? T(1) : T(0);
+    s.wall_state = p.walls != WallKind::repulsive ? T(1) : T(0);
     s.wall = WallRepulsion<T>{T(p.wall_D), T(p.wall_r0 * p.wall_r0)};
+    const bool mdbc = p.walls == WallKind::mdbc;
+    s.backstop = WallRepulsion<T>{mdbc ? T(p.wall_D) : T(0), T(0.5625 * p.dx * p.dx)};
     s.eos = TaitEos<T>{T(p.rho0), T(1.0 / p.rho0), T(p.B), T(p.c0), T(p.gamma), p.gamma == 7.0,
                        p.clamp_negative_pressure};
     for (int d = 0; d < D; ++d) s.gravity[d] = T(p.gravity[d]);
@@ -92,7 +98,7 @@ struct SchemeTerms {
 
   GRIDSPH_HD_INLINE T hydrostatic(T x) const { return (hyd1 + hyd2 * x) * x; }
   // How far a wall particle acts: the kernel's support, and the repulsion's range r0 beside it.
-  GRIDSPH_HD_INLINE T wall_reach2(T support2) const { return dbc != T(0) ? support2 : gmax(support2, wall.r0sq); }
+  GRIDSPH_HD_INLINE T wall_reach2(T support2) const { return wall_state != T(0) ? support2 : gmax(support2, wall.r0sq); }
 };
 
 // What one pair gives: s (acceleration of i: s r_ij + lam v_ij; of j: the negatives), drho (to
@@ -145,15 +151,15 @@ GRIDSPH_HD_INLINE SchemePair<T> scheme_wall_pair(const SchemeTerms<T, D>& k, T F
   return o;
 }
 
-// One pair of a fluid particle i and a dynamic wall particle j (at rest, its own rho_j, p / rho^2
-// and c): vr = v_i . r_ij. Only s, lam (times v_i), drho and abs_mu are set.
+// One pair of a fluid particle i and a dynamic wall particle j (its own rho_j, p / rho^2 and c):
+// vr = v_ij . r_ij. Only s, lam (times v_ij), drho and abs_mu are set.
 template <class T, int D>
 GRIDSPH_HD_INLINE SchemePair<T> scheme_dbc_pair(const SchemeTerms<T, D>& k, T F, T r2, T vr, T rho_i, T pr_i, T c_i,
                                                 T rho_j, T pr_j, T c_j) {
   SchemePair<T> o;
   const T mu = k.visc.mu(vr, r2);
   const T pi_ij = k.wall_visc * k.visc.pi(vr, mu, T(0.5) * (c_i + c_j), T(0.5) * (rho_i + rho_j));
-  o.s = -k.mass * (pr_i + pr_j + pi_ij) * F;
+  o.s = -k.mass * (pr_i + pr_j + pi_ij) * F + k.backstop.factor(r2);
   o.lam = k.wall_visc != T(0) && k.laminar != T(0) ? k.laminar * F * r2 / ((r2 + k.eta2) * (rho_i + rho_j)) : T(0);
   o.drho = k.mass * F * vr;
   o.diff_i = o.diff_j = T(0);
