@@ -2,8 +2,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "case/particle_builder.hpp"
+#include "io/vtk_writer.hpp"
 #include "commands.hpp"
 #include "parallel.hpp"
 #include "option_checks.hpp"
@@ -54,6 +56,34 @@ void print_decomposition(const SolverSetup& setup, int ranks) {
              setup.n_fluid() ? 100.0 * double(halo) / double(setup.n_fluid()) : 0.0);
 }
 
+// The wall particles with their normals (the vector to the nearest point of the wall's face,
+// mDBC's ghost node at x + 2 normal; its unit vector; the distance) for ParaView: Glyph by
+// "unit_normal" to see them.
+void write_normals(const std::string& path, const SolverSetup& s) {
+  const int D = s.dim;
+  const size_t m = s.n_boundary();
+  std::vector<double> pos(3 * m, 0.0);
+  PointArray normal{"normal", 3, std::vector<double>(3 * m, 0.0)}, unit{"unit_normal", 3, std::vector<double>(3 * m, 0.0)},
+      dist{"distance", 1, std::vector<double>(m, 0.0)};
+  for (size_t i = 0; i < m; ++i) {
+    double nn = 0;
+    for (int d = 0; d < D; ++d) {
+      pos[3 * i + d] = s.boundary_pos[i * D + d];
+      const double v = s.boundary_normal.empty() ? 0.0 : s.boundary_normal[i * D + d];
+      normal.values[3 * i + d] = v;
+      nn += v * v;
+    }
+    dist.values[i] = std::sqrt(nn);
+    for (int d = 0; d < D; ++d) unit.values[3 * i + d] = nn > 0 ? normal.values[3 * i + d] / dist.values[i] : 0.0;
+  }
+  try {
+    write_points_vtp(path, pos, {normal, unit, dist});
+  } catch (const std::exception& e) {
+    bad_option("--normals", path, e.what());
+  }
+  fmt::print("normals     {} wall particles -> {}\n", m, path);
+}
+
 }  // namespace
 
 void add_check_command(CLI::App& app) {
@@ -66,7 +96,10 @@ void add_check_command(CLI::App& app) {
   cmd->add_option("--ranks", *ranks,
                   "Also print the decomposition a run on this many MPI processes would start with "
                   "(mpirun -np N gridsph run)");
-  cmd->callback([path, sets, ranks] {
+  auto normals = std::make_shared<std::string>();
+  cmd->add_option("--normals", *normals,
+                  "Write the wall particles' normals (mDBC's, from the geometry) to this .vtp for ParaView");
+  cmd->callback([path, sets, ranks, normals] {
     refuse_under_mpirun("check");
     check_at_least("--ranks", *ranks, 1);
     const CaseConfig cfg = load_case(*path, *sets);
@@ -85,6 +118,7 @@ void add_check_command(CLI::App& app) {
     fmt::print("memory      about {:.1f} MiB\n", s.memory_bytes / (1024.0 * 1024.0));
     fmt::print("output      every {} s, a frame every {} outputs\n", cfg.time.output_interval, cfg.time.frame_every);
     if (*ranks) print_decomposition(setup, int(**ranks));
+    if (!normals->empty()) write_normals(*normals, setup);
   });
 }
 

@@ -94,8 +94,8 @@ const KeyTable<SchemeSpec>& scheme_key_table() {
             [](const SchemeSpec& s) { return ix(s.walls); },
             [](SchemeSpec& s, double v) { s.walls = as<WallKind>(v); }},
           K{"wall_slip", KeyKind::choice, {"free", "no_slip"}, {"free", "free"}, {},
-            "mdbc: the wall velocity, the ghost node's mirrored (free slip) or reversed (no slip: zero at the "
-            "wall face, with viscosity against the walls)",
+            "mdbc: the wall at rest with no viscosity against it (free slip), or moving with the ghost node's "
+            "velocity reversed (no slip: zero at the wall face, with viscosity against the walls)",
             [](const SchemeSpec& s) { return ix(s.wall_slip); },
             [](SchemeSpec& s, double v) { s.wall_slip = as<WallSlip>(v); }},
       }};

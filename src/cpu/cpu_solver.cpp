@@ -385,11 +385,11 @@ class CpuSolver final : public SolverBase<P, D> {
         if (first) w.rho[b] = wall_initial_density_of<P, D>(b, w, f, fc, g, kern, k);
         if (mdbc) {
           const auto s = mdbc_state_of<P, D>(b, w, f, fc, g, kern, k, no_slip);
-          if (s.submerged) w.rho[b] = s.rho;
-          for (int d = 0; d < D; ++d) w.v[d][b] = s.v[d];  // at rest when not submerged
+          w.rho[b] = s.rho;  // rho0 and at rest when not submerged
+          for (int d = 0; d < D; ++d) w.v[d][b] = s.v[d];
         }
         w.p[b] = k.eos.pressure(w.rho[b]);
-        wd[b] = wall_continuity_of<P, D>(b, w, f, fc, g, kern, k);
+        wd[b] = mdbc ? Real(0) : wall_continuity_of<P, D>(b, w, f, fc, g, kern, k);
       }
     });
     walls_ready_ = true;

@@ -79,11 +79,11 @@ __global__ void __launch_bounds__(kBlockPair)
   if (first) w.rho[b] = wall_initial_density_of<P, D, K>(b, w, f, fc, g, kern, k);
   if (mdbc) {
     const auto s = mdbc_state_of<P, D, K>(b, w, f, fc, g, kern, k, no_slip);
-    if (s.submerged) w.rho[b] = s.rho;
+    w.rho[b] = s.rho;  // rho0 and at rest when not submerged
     for (int d = 0; d < D; ++d) w.v[d][b] = s.v[d];
   }
   w.p[b] = k.eos.pressure(w.rho[b]);
-  wall_drho[b] = wall_continuity_of<P, D, K>(b, w, f, fc, g, kern, k);
+  wall_drho[b] = mdbc ? typename P::Real(0) : wall_continuity_of<P, D, K>(b, w, f, fc, g, kern, k);
 }
 
 // The walls' density over dt from rho_start (rho_start may be w.rho itself).

@@ -136,6 +136,43 @@ void write_vtp(const std::string& path, const Snapshot& s) {
   f.commit();
 }
 
+void write_points_vtp(const std::string& path, const std::vector<double>& pos3, const std::vector<PointArray>& arrays) {
+  const size_t n = pos3.size() / 3;
+  for (const auto& a : arrays)
+    if (a.values.size() != size_t(a.comps) * n)
+      throw std::runtime_error(fmt::format("write_points_vtp {}: the array '{}' does not match {} points", path,
+                                           a.name, n));
+  uint64_t off = 0;
+  std::string xml = "<?xml version=\"1.0\"?>\n";
+  auto tag = [&](const std::string& name, const char* type, int comps, uint64_t bytes) {
+    const std::string c = comps > 1 ? fmt::format(" NumberOfComponents=\"{}\"", comps) : "";
+    xml += fmt::format("        <DataArray type=\"{}\" Name=\"{}\"{} format=\"appended\" offset=\"{}\"/>\n", type,
+                       xml_escape(name), c, off);
+    off += 8 + bytes;
+  };
+  xml += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  xml += "  <PolyData>\n";
+  xml += fmt::format(
+      "    <Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
+      "NumberOfPolys=\"0\">\n", n);
+  xml += "      <PointData>\n";
+  for (const auto& a : arrays) tag(a.name, "Float64", a.comps, 8 * a.values.size());
+  xml += "      </PointData>\n      <Points>\n";
+  tag("Points", "Float64", 3, 24 * n);
+  xml += "      </Points>\n      <Verts>\n";
+  tag("connectivity", "Int64", 1, 8 * n);
+  tag("offsets", "Int64", 1, 8 * n);
+  xml += "      </Verts>\n    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _";
+  AtomicFile f(path);
+  f.write(xml);
+  for (const auto& a : arrays) write_block<double>(f, a.values.size(), [&](size_t i) { return a.values[i]; });
+  write_block<double>(f, 3 * n, [&](size_t i) { return pos3[i]; });
+  write_block<int64_t>(f, n, [](size_t i) { return int64_t(i); });
+  write_block<int64_t>(f, n, [](size_t i) { return int64_t(i + 1); });
+  f.write("\n  </AppendedData>\n</VTKFile>\n");
+  f.commit();
+}
+
 void write_pvtp(const std::string& path, const std::vector<std::string>& pieces) {
   std::string xml = "<?xml version=\"1.0\"?>\n";
   xml += "<VTKFile type=\"PPolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";

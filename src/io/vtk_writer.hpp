@@ -19,6 +19,15 @@ namespace gridsph {
 // snapshot's own particles (Snapshot::size()), not its ghosts.
 void write_vtp(const std::string& path, const Snapshot& s);
 
+// Points with named Float64 point arrays (comps values per point each), in the same layout:
+// `gridsph check --normals` writes the wall particles' normals this way.
+struct PointArray {
+  std::string name;
+  int comps = 1;
+  std::vector<double> values;  // comps per point
+};
+void write_points_vtp(const std::string& path, const std::vector<double>& pos3, const std::vector<PointArray>& arrays);
+
 // A decomposed run's frame: the .pvtp (VTK's parallel PolyData) that lists each process's piece
 // (its own .vtp, named relative to the .pvtp's folder), with the arrays write_vtp writes.
 void write_pvtp(const std::string& path, const std::vector<std::string>& pieces);

@@ -129,13 +129,13 @@ TEST_P(DynamicWallsStill, HoldStillWaterWithItsHydrostaticWallPressure) {
 }
 
 // Measured below the top band: dbc +3 % to +10 % (dynamic walls are known to read high: the fluid
-// stands off them by about half a dx, pushed by the wall's own pressure), mdbc +3.5 % to +6.3 %
+// stands off them by about half a dx, pushed by the wall's own pressure), mdbc +1.3 % to +4.2 %
 // (the fluid's own pressure here is 2-3 % above hydrostatic: docs/results.md, still water).
 INSTANTIATE_TEST_SUITE_P(Cpu, DynamicWallsStill,
-                         ::testing::Values(StillWaterWalls{"dbc", 0.15}, StillWaterWalls{"mdbc", 0.09}),
+                         ::testing::Values(StillWaterWalls{"dbc", 0.15}, StillWaterWalls{"mdbc", 0.06}),
                          [](const auto& info) { return std::string(info.param.walls); });
 
-// A high dam break: a 5 m column, whose front hits the far wall at 10-11 m/s, in a tank 8 columns long and tall
+// A high dam break: a 5 m column, whose front hits the far wall at 10-14 m/s, in a tank 8 columns long and tall
 // enough that the run-up stays inside. After 2 s (the impact and the run-up) no fluid particle
 // is inside a wall or beyond one, in every mode, at two resolutions.
 std::string high_dam_break(int n, const std::string& scheme) {

@@ -187,7 +187,7 @@ const std::vector<std::string>& cuda_options() {
       "kernel = \"wendland_c2\"",  // summation density, leapfrog
       "preset = \"modern\"\nwalls = \"dbc\"",
       "walls = \"dbc\"",  // leapfrog, summation
-      "preset = \"modern\"\nwalls = \"mdbc\"",
+      // mdbc's free slip differs from no slip in one line of mdbc_state_of (the CPU's lists take both)
       "preset = \"modern\"\nwalls = \"mdbc\"\nwall_slip = \"no_slip\"\nviscosity = \"laminar\"\nnu = 1e-4",
   };
   return o;

@@ -175,6 +175,36 @@ def test_help_and_version():
     assert r.returncode == 0 and "particles" in r.stdout, r.stdout
 
 
+def test_check_writes_the_wall_normals_for_paraview():
+    # the default dam break's tank: every wall particle's normal points from it to the tank's inner
+    # box (a unit vector, its length the distance), read back as ParaView would
+    out = os.path.join(TMP, "normals.vtp")
+    r = run(["check", "--normals", out, "--set", 'scheme.walls="mdbc"', "--set", 'scheme.preset="modern"'])
+    assert r.returncode == 0, r.stderr
+    assert "normals" in r.stdout, r.stdout
+    import vtk  # python3-vtk9
+    from vtk.util.numpy_support import vtk_to_numpy
+    rd = vtk.vtkXMLPolyDataReader()
+    rd.SetFileName(out)
+    rd.Update()
+    poly = rd.GetOutput()
+    pd = poly.GetPointData()
+    n = poly.GetNumberOfPoints()
+    assert n > 100, n
+    pts = vtk_to_numpy(poly.GetPoints().GetData())
+    normal = vtk_to_numpy(pd.GetArray("normal"))
+    unit = vtk_to_numpy(pd.GetArray("unit_normal"))
+    dist = vtk_to_numpy(pd.GetArray("distance"))
+    import numpy as np
+    assert np.allclose(np.linalg.norm(unit, axis=1), 1.0), "every wall particle has a unit normal"
+    assert np.allclose(np.linalg.norm(normal, axis=1), dist)
+    bottom = (pts[:, 1] < 0) & (pts[:, 0] > 0.01) & (pts[:, 0] < 0.2)
+    assert bottom.sum() > 10 and np.allclose(unit[bottom], [0, 1, 0]), "the floor's normals point up"
+    # the ghost node x + 2 n of the first floor layer lies dx/2 above the floor, in the water
+    first = bottom & (dist < 0.5 * 0.05715 / 32 * 1.01)
+    assert first.sum() > 10 and np.allclose((pts + 2 * normal)[first, 1], 0.5 * 0.05715 / 32)
+
+
 def test_every_shipped_case_runs():
     """Each shipped case runs a few milliseconds of simulated time and completes."""
     for case in sorted(os.listdir(os.path.join(SRC, "cases"))):

@@ -26,15 +26,20 @@
 // extrapolated back, rho_b = rho_g + grad rho_g . (x_b - x_g): the hydrostatic gradient of still
 // water comes with it. Where the system is ill-conditioned (|det| < 1e-3, DualSPHysics' bound) the
 // Shepard value rho_g = sum m W / sum V W with the hydrostatic difference rho_g g . (x_b - x_g) / c^2
-// stands in. Like dbc's, the density is kept at least rho0. The wall's velocity is the ghost
-// node's Shepard velocity, mirrored across the face (free slip) or reversed (no slip, zero at the
-// face). A ghost node with a kernel sum sum V W below 0.3 (outside the water, or at a splash)
-// leaves the wall particle a dbc particle at rest, its density integrated from the continuity
-// equation as dbc's is (the wall's density is state under mdbc too, overwritten where the ghost
-// node is submerged). Switched off to rho0 instead, a dry floor let a splash through: its fluid
-// particles' density is far below rho0 (p = 0), so neither side pushed (measured in the high dam
-// break of tests/backend/dynamic_walls_test.cpp, 2-3 particles through the floor at dx = a/10
-// and a/16).
+// stands in. Like dbc's, the density is kept at least rho0. The wall's velocity: at rest under
+// free slip (mDBC's first form, DualSPHysics' default; no viscosity against the walls), or the
+// ghost node's Shepard velocity reversed under no slip (zero at the face). English et al.'s
+// free slip, the ghost velocity mirrored (normal component reversed), doubled the divergence of
+// the run-up jet along the far wall in the Lobovsky proxy: its densities went negative (4 and 18
+// particles removed at H/60, grid and double). A ghost node with a kernel sum sum V W below 0.3 (outside the water, or at a splash)
+// switches the wall particle off: rho0, at rest (as DualSPHysics does). A dry floor then cannot
+// stop a splash whose particles' density is far below rho0 (p = 0: neither side pushes; 1-3
+// particles went through the floor in the high dam break of tests/backend/dynamic_walls_test.cpp
+// at dx = a/10 and a/16), so under mdbc the paper's repulsion stays on within 0.75 dx as a
+// backstop (scheme_terms.hpp). Keeping such a wall particle a dbc particle instead (its density
+// integrated while dry) stopped the splash too, but left wall particles above a falling water
+// line with the density they last had under water: in still water they kicked the surface
+// particles beside them (the largest speed 0.013 m/s after 100 s, against 4e-4 m/s at 9 s).
 //
 // Each function gathers the fluid neighbours of one wall particle (or of its ghost node) in cell
 // order, then sorted order within a cell (for_each_near), and writes only that particle: the same
@@ -188,12 +193,7 @@ GRIDSPH_HD WallGhostState<typename P::Real, typename P::Vel, D> mdbc_state_of(
   WallGhostState<Real, Vel, D> out;
   out.submerged = true;
   out.rho = gmax(Real(rho), k.eos.rho0);
-  double vg[D], vn = 0;
-  for (int d = 0; d < D; ++d) {
-    vg[d] = vsum[d] / S;
-    vn += vg[d] * n[d];
-  }
-  for (int d = 0; d < D; ++d) out.v[d] = Vel(no_slip ? -vg[d] : vg[d] - 2 * vn * n[d] / nn);
+  for (int d = 0; d < D; ++d) out.v[d] = no_slip ? Vel(-vsum[d] / S) : Vel(0);
   return out;
 }
 
