@@ -417,9 +417,10 @@ def test_keys_pause_step_screenshot_quit():
             def window():
                 r = subprocess.run([xdo, "search", "--name", "gridsph run"], capture_output=True, text=True, env=env)
                 return r.stdout.split()[0] if r.returncode == 0 and r.stdout.split() else None
-            win = wait_for(window, 60, "the window")
+            # 180 s: under ctest -j with two long physics runs beside it, the window once took over 60 s
+            win = wait_for(window, 180, "the window")
             key = lambda k: subprocess.run([xdo, "key", "--window", win, k], env=env, check=True)
-            wait_for(lambda: os.path.exists(os.path.join(out, "gauges.csv")), 60, "the run to start")
+            wait_for(lambda: os.path.exists(os.path.join(out, "gauges.csv")), 180, "the run to start")
             time.sleep(0.5)
 
             def paused_steps():
