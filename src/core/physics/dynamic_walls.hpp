@@ -127,7 +127,6 @@ GRIDSPH_HD double solve_small(double (&A)[N][N], double (&b)[N], double (&x)[N])
 
 template <class Real, class Vel, int D>
 struct WallGhostState {
-  bool submerged;  // false: rho and v unset (the wall particle stays as dbc has it)
   Real rho;
   Vel v[D];
 };
@@ -143,7 +142,6 @@ GRIDSPH_HD WallGhostState<typename P::Real, typename P::Vel, D> mdbc_state_of(
   using Real = typename P::Real;
   using Vel = typename P::Vel;
   WallGhostState<Real, Vel, D> off;
-  off.submerged = false;
   off.rho = k.eos.rho0;
   for (int d = 0; d < D; ++d) off.v[d] = Vel(0);
   double n[D], nn = 0;
@@ -191,7 +189,6 @@ GRIDSPH_HD WallGhostState<typename P::Real, typename P::Vel, D> mdbc_state_of(
     rho = shepard + shepard * gb / (c * c);
   }
   WallGhostState<Real, Vel, D> out;
-  out.submerged = true;
   out.rho = gmax(Real(rho), k.eos.rho0);
   for (int d = 0; d < D; ++d) out.v[d] = no_slip ? Vel(-vsum[d] / S) : Vel(0);
   return out;
