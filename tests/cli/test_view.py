@@ -67,11 +67,17 @@ def xvfb():
             continue
         p = subprocess.Popen([exe, f":{n}", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        deadline = time.time() + 15
+        # 120 s: on a loaded CI machine the server can take long to start, and a program started
+        # before its socket exists finds no display and exits
+        deadline = time.time() + 120
         while time.time() < deadline and p.poll() is None and not os.path.exists(f"/tmp/.X11-unix/X{n}"):
             time.sleep(0.05)
         if p.poll() is not None:
             continue  # lost a race for this number: try the next
+        if not os.path.exists(f"/tmp/.X11-unix/X{n}"):
+            p.kill()
+            p.wait()
+            raise AssertionError(f"Xvfb :{n} did not open its socket within 120 s")
         try:
             env = dict(os.environ, DISPLAY=f":{n}", LIBGL_ALWAYS_SOFTWARE="1")
             yield env
@@ -389,14 +395,14 @@ def test_compare_folder_coloured_by_distance():
     assert coloured(img[:, :img.shape[1] - PANEL]).mean() > 0.05
 
 
-def wait_for(pred, timeout, what):
+def wait_for(pred, timeout, what, said=lambda: ""):
     deadline = time.time() + timeout
     while time.time() < deadline:
         v = pred()
         if v:
             return v
         time.sleep(0.05)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+    raise AssertionError(f"timed out after {timeout} s waiting for {what}; the program said: {said()}")
 
 
 def test_keys_pause_step_screenshot_quit():
@@ -415,10 +421,14 @@ def test_keys_pause_step_screenshot_quit():
         reader.start()
         try:
             def window():
+                if p.poll() is not None:  # it will never open one: say why instead of waiting
+                    reader.join(timeout=10)
+                    raise AssertionError(f"gridsph exited ({p.returncode}) before its window opened: "
+                                         + "".join(lines))
                 r = subprocess.run([xdo, "search", "--name", "gridsph run"], capture_output=True, text=True, env=env)
                 return r.stdout.split()[0] if r.returncode == 0 and r.stdout.split() else None
             # 180 s: under ctest -j with two long physics runs beside it, the window once took over 60 s
-            win = wait_for(window, 180, "the window")
+            win = wait_for(window, 180, "the window", lambda: "".join(lines))
             key = lambda k: subprocess.run([xdo, "key", "--window", win, k], env=env, check=True)
             wait_for(lambda: os.path.exists(os.path.join(out, "gauges.csv")), 180, "the run to start")
             time.sleep(0.5)
