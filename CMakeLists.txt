@@ -88,7 +88,7 @@ target_include_directories(gridsph_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/sr
 
 # host: everything but the backends' kernels (case files, output, measurements, run loop).
 file(GLOB GRIDSPH_HOST_SOURCES CONFIGURE_DEPENDS
-  src/case/*.cpp src/io/*.cpp src/measure/*.cpp src/run/*.cpp src/cpu/*.cpp)
+  src/case/*.cpp src/io/*.cpp src/measure/*.cpp src/run/*.cpp src/cpu/*.cpp src/particles/*.cpp)
 # The decomposition's arithmetic needs no MPI (gridsph check --ranks N prints it in any build).
 list(APPEND GRIDSPH_HOST_SOURCES src/mpi/decomposition.cpp src/mpi/decomposition_plan.cpp)
 add_library(gridsph_lib STATIC ${GRIDSPH_HOST_SOURCES})

@@ -1,4 +1,6 @@
 // gridsph check CASE.toml: validate and show what would run, without running.
+#include <string>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -112,6 +114,10 @@ void add_check_command(CLI::App& app) {
     fmt::print("particles   {} fluid + {} boundary = {}\n", s.n_fluid, s.n_boundary, s.n_fluid + s.n_boundary);
     fmt::print("dx          {:.6g} m, h = {:.6g} m, cell = {:.6g} m, cells {} x {} x {}\n", cfg.dx, s.h,
                setup.cell_size, setup.ncell[0], setup.ncell[1], setup.ncell[2]);
+    std::string periodic;
+    for (int d = 0; d < cfg.dim; ++d)
+      if (setup.period[d]) periodic += fmt::format("{}{} ({} cells)", periodic.empty() ? "" : ", ", "xyz"[d], setup.period[d]);
+    if (!periodic.empty()) fmt::print("periodic    {}: images of the other end in a halo cell beyond each end\n", periodic);
     fmt::print("c0          {:.6g} m/s, B = {:.6g} Pa, mass = {:.6g}\n", s.c0, s.B, s.mass);
     fmt::print("dt          about {:.3g} s (Courant {}), about {:.0f} steps to t_end = {} s\n", s.dt_estimate,
                cfg.time.courant, s.steps_estimate, cfg.time.t_end);

@@ -56,12 +56,49 @@ void check_mode_represents_case(const CaseConfig& c, const std::string& mode) {
                                largest_coordinate_for("double", c.dx)));
 }
 
+double search_cell_size(const CaseConfig& c) {
+  const double h = c.h_factor * c.dx;  // as build_setup has always formed it: the paper's frames stay bit for bit
+  const double cell = kernel_support_factor(c.scheme.kernel) * h * (1 + kCellMargin);
+  for (int d = 0; d < c.dim; ++d) {
+    if (!c.periodic[size_t(d)]) continue;
+    const double L = c.domain.max[d] - c.domain.min[d];
+    const double n = std::floor(L / cell);
+    return n >= 1 ? L / n : cell;  // the first periodic axis sets it
+  }
+  return cell;
+}
+
+int search_cells_on(const CaseConfig& c, int d, double cell) {
+  const double L = c.domain.max[d] - c.domain.min[d];
+  if (c.periodic[size_t(d)]) return std::max(1, int(std::llround(L / cell)));
+  return std::max(1, int(std::ceil(L / cell)));
+}
+
+std::string periodic_problem(const CaseConfig& c, int d) {
+  const double L = c.domain.max[d] - c.domain.min[d];
+  const double in_dx = L / c.dx, cell = search_cell_size(c), in_cells = L / cell;
+  const double support = kernel_support_factor(c.scheme.kernel) * c.h_factor * c.dx;
+  if (std::abs(in_dx - std::round(in_dx)) > 1e-6)
+    return fmt::format("the domain's length along it ({} m) must be a whole number of dx = {} m (it is {:.6g} dx), so "
+                       "that the particle lattice continues across the wrap", L, c.dx, in_dx);
+  if (in_cells < 2.5)
+    return fmt::format("the domain's length along it ({} m) must be at least 3 kernel supports ({:.4g} m)", L,
+                       3 * support);
+  if (std::abs(in_cells - std::round(in_cells)) > 1e-9 * in_cells)
+    return fmt::format("the domain's length along it ({} m) must be a whole number of search cells of {:.6g} m (the "
+                       "first periodic axis' length divided into cells of at least the kernel's support); it is "
+                       "{:.6g} cells: make the periodic lengths multiples of a common length",
+                       L, cell, in_cells);
+  if (c.tank) return "a [tank] has walls across every horizontal axis: build the walls with [[wall]] boxes instead";
+  return {};
+}
+
 double search_cell_count(const CaseConfig& c, double* per_axis) {
-  // The kernel's support (2h or 3h) with the margin, as build_setup sizes the cells.
-  const double cell = kernel_support_factor(c.scheme.kernel) * c.h_factor * c.dx * (1 + kCellMargin);
+  // The cells as build_setup sizes them.
+  const double cell = search_cell_size(c);
   double total = 1;
   for (int d = 0; d < c.dim; ++d) {
-    const double n = std::max(1.0, std::ceil((c.domain.max[d] - c.domain.min[d]) / cell));
+    const double n = search_cells_on(c, d, cell);
     if (per_axis) per_axis[d] = n;
     total *= n;
   }

@@ -97,6 +97,21 @@ class View {
     }
     return v;
   }
+  // An array of exactly `dim` booleans.
+  std::array<bool, 3> flags(const char* k, int dim) const {
+    std::array<bool, 3> v{false, false, false};
+    const toml::node* n = node(k);
+    if (!n) return v;
+    const toml::array* a = n->as_array();
+    if (!a || int(a->size()) != dim)
+      fail(k, fmt::format("must be an array of {} booleans (one per axis, the case's dimension)", dim));
+    for (int d = 0; d < dim; ++d) {
+      const toml::node& e = (*a)[size_t(d)];
+      if (!e.is_boolean()) fail(k, "must contain true or false only");
+      v[size_t(d)] = e.as_boolean()->get();
+    }
+    return v;
+  }
   Vec3d vec_req(const char* k, int dim) const {
     require(k);
     return vec(k, dim, {0, 0, 0});
@@ -173,6 +188,8 @@ void read_physics(const View& s, CaseConfig& c) {
   p.phi_factor = s.number("phi_factor", p.phi_factor);
   s.positive("phi_factor", p.phi_factor);
   p.clamp_negative_pressure = s.boolean("clamp_negative_pressure", p.clamp_negative_pressure);
+  p.background_pressure = s.number("background_pressure", p.background_pressure);
+  s.non_negative("background_pressure", p.background_pressure);
   p.wall_viscosity = s.boolean("wall_viscosity", p.wall_viscosity);
   p.wall_D = s.number("wall_D", p.wall_D);
   s.non_negative("wall_D", p.wall_D);
@@ -278,6 +295,12 @@ void check_geometry(const TomlContext& ctx, const toml::table& root, const CaseC
     if (!box_inside(c.walls[i], c.domain, c.dim))
       walls[i].fail("max", "wall box lies outside the domain " + vec_text(c.domain.min, c.dim) + " .. " +
                                vec_text(c.domain.max, c.dim));
+  View dom(ctx, section(root, "domain"), "domain");
+  for (int d = 0; d < c.dim; ++d)
+    if (c.periodic[size_t(d)]) {
+      const std::string why = periodic_problem(c, d);
+      if (!why.empty()) dom.fail("periodic", fmt::format("axis {} ({}): {}", d, "xyz"[d], why));
+    }
   const double cells = search_cell_count(c);
   double n = estimate_particle_count(c);
   double need = n * kBytesPerParticle + cells * 16.0, avail = available_memory_bytes();
@@ -311,6 +334,7 @@ CaseConfig validate(const toml::table& root, const TomlContext& ctx) {
   View dom(ctx, section(root, "domain"), "domain");
   if (!dom.present()) throw InputError(ctx.file, 0, "domain", "", "section [domain] with min and max is required");
   c.domain = read_box(dom, c.dim);
+  c.periodic = dom.flags("periodic", c.dim);
 
   View res(ctx, section(root, "resolution"), "resolution");
   if (!res.present()) throw InputError(ctx.file, 0, "resolution.dx", "", "is required (section [resolution])");

@@ -9,13 +9,13 @@ namespace gridsph {
 const std::vector<SchemaSection>& case_schema() {
   static const std::vector<SchemaSection> s = {
       {"case", false, {"name", "dimension", "origin"}},
-      {"domain", false, {"min", "max"}},
+      {"domain", false, {"min", "max", "periodic"}},
       {"resolution", false, {"dx", "h_factor"}},
       {"fluid", true, {"min", "max"}},
       {"tank", false, {"min", "max", "layers", "open_top"}},
       {"wall", true, {"min", "max"}},
       {"physics", false, {"rho0", "gravity", "c0_factor", "c0", "h_max", "gamma", "alpha", "beta",
-                          "phi_factor", "clamp_negative_pressure", "wall_viscosity", "wall_D", "wall_r0_factor",
+                          "phi_factor", "clamp_negative_pressure", "background_pressure", "wall_viscosity", "wall_D", "wall_r0_factor",
                           "rho_min", "rho_max"}},
       {"scheme", false, scheme_key_table().schema_keys()},  // from its descriptor (case/scheme_keys.cpp)
       {"time", false, {"t_end", "courant", "dt", "output_interval", "frame_every", "checkpoint_interval"}},

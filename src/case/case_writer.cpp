@@ -29,6 +29,11 @@ std::string write_case_toml(const CaseConfig& c) {
   std::string s = "# Effective case (defaults and overrides resolved), written by gridsph.\n";
   s += fmt::format("\n[case]\nname = {}\ndimension = {}\norigin = {}\n", toml_quote(c.name), D, vec(c.origin, D));
   s += fmt::format("\n[domain]\nmin = {}\nmax = {}\n", vec(c.domain.min, D), vec(c.domain.max, D));
+  if (c.periodic[0] || c.periodic[1] || c.periodic[2]) {
+    s += "periodic = [";
+    for (int d = 0; d < D; ++d) s += fmt::format("{}{}", d ? ", " : "", boolean(c.periodic[size_t(d)]));
+    s += "]\n";
+  }
   s += fmt::format("\n[resolution]\ndx = {}\nh_factor = {}\n", num(c.dx), num(c.h_factor));
   for (const Box& b : c.fluid) s += fmt::format("\n[[fluid]]\nmin = {}\nmax = {}\n", vec(b.min, D), vec(b.max, D));
   if (c.tank)
@@ -38,10 +43,11 @@ std::string write_case_toml(const CaseConfig& c) {
   const PhysicsSpec& p = c.physics;
   s += fmt::format(
       "\n[physics]\nrho0 = {}\ngravity = {}\nc0_factor = {}\nc0 = {}\nh_max = {}\ngamma = {}\nalpha = {}\n"
-      "beta = {}\nphi_factor = {}\nclamp_negative_pressure = {}\nwall_viscosity = {}\nwall_D = {}\nwall_r0_factor = {}\n"
-      "rho_min = {}\nrho_max = {}\n",
+      "beta = {}\nphi_factor = {}\nclamp_negative_pressure = {}\nbackground_pressure = {}\nwall_viscosity = {}\n"
+      "wall_D = {}\nwall_r0_factor = {}\nrho_min = {}\nrho_max = {}\n",
       num(p.rho0), vec(p.gravity, D), num(p.c0_factor), num(p.c0), num(p.h_max), num(p.gamma), num(p.alpha),
-      num(p.beta), num(p.phi_factor), boolean(p.clamp_negative_pressure), boolean(p.wall_viscosity), num(p.wall_D),
+      num(p.beta), num(p.phi_factor), boolean(p.clamp_negative_pressure), num(p.background_pressure),
+      boolean(p.wall_viscosity), num(p.wall_D),
       num(p.wall_r0_factor), num(p.rho_min), num(p.rho_max));
   s += write_scheme_toml(c.scheme);
   const TimeSpec& t = c.time;

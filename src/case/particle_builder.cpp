@@ -1,12 +1,14 @@
 #include "case/particle_builder.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <type_traits>
 #include <unordered_map>
 
 #include <fmt/format.h>
 
+#include "case/case_limits.hpp"
 #include "case/input_error.hpp"
 #include "core/grid_frame.hpp"
 #include "core/kernel.hpp"
@@ -109,12 +111,15 @@ Vec3d tank_normal(const Vec3d& p, const Box& inner, int dim) {
   for (int d = 0; d < dim; ++d) n[d] = std::clamp(p[d], inner.min[d], inner.max[d]) - p[d];
   return n;
 }
-Vec3d box_normal(const Vec3d& p, const Box& b, int dim) {
+// The faces across a periodic axis are no faces: the wall continues through the wrap.
+Vec3d box_normal(const Vec3d& p, const Box& b, int dim, const std::array<bool, 3>& periodic) {
   double nearest = 1e300;
-  for (int d = 0; d < dim; ++d) nearest = std::min({nearest, p[d] - b.min[d], b.max[d] - p[d]});
+  for (int d = 0; d < dim; ++d)
+    if (!periodic[size_t(d)]) nearest = std::min({nearest, p[d] - b.min[d], b.max[d] - p[d]});
   Vec3d n{0, 0, 0};
   const double tie = nearest * (1 + 1e-9) + 1e-15;
   for (int d = 0; d < dim; ++d) {
+    if (periodic[size_t(d)]) continue;
     if (p[d] - b.min[d] <= tie) n[d] -= p[d] - b.min[d];
     if (b.max[d] - p[d] <= tie) n[d] += b.max[d] - p[d];
   }
@@ -156,7 +161,45 @@ double lattice_sum_kind(KernelKind kernel, double dx, double h) {
   return lattice_sum_d<D, CubicSpline>(dx, h);
 }
 
+// Sum over the lattice's neighbours k != 0 of F(r_k) r_k^4 / (r_k^2 + eta^2), F = (dW/dr) / r, the
+// second moment of the laminar term as written (scheme_terms.hpp): -D / (V times it) is what makes
+// the term exact for a quadratic velocity field on the lattice.
+template <int D, template <int, class> class Kernel>
+double lattice_moment_d(double dx, double h) {
+  auto W = Kernel<D, double>::make(h);
+  const int64_t K = int64_t(std::ceil(Kernel<D, double>::support_factor * h / dx)) + 1;
+  int64_t lim[3] = {0, 0, 0};
+  for (int d = 0; d < D; ++d) lim[d] = K;
+  const double eta2 = 0.01 * h * h;
+  double s = 0;
+  for (int64_t k = -lim[2]; k <= lim[2]; ++k)
+    for (int64_t j = -lim[1]; j <= lim[1]; ++j)
+      for (int64_t i = -lim[0]; i <= lim[0]; ++i) {
+        const double r2 = double(i * i + j * j + k * k) * dx * dx;
+        if (r2 > 0) s += W.grad_factor(r2) * r2 * r2 / (r2 + eta2);
+      }
+  return s;
+}
+
+template <int D>
+double lattice_moment_kind(KernelKind kernel, double dx, double h) {
+  switch (kernel) {
+#define GRIDSPH_LATTICE_MOMENT(key, Type) \
+  case KernelKind::key: return lattice_moment_d<D, Type>(dx, h);
+    GRIDSPH_FOR_EACH_KERNEL(GRIDSPH_LATTICE_MOMENT)
+#undef GRIDSPH_LATTICE_MOMENT
+  }
+  return lattice_moment_d<D, CubicSpline>(dx, h);
+}
+
 }  // namespace
+
+double laminar_lattice_factor(int dim, double dx, double h, KernelKind kernel, double volume) {
+  const double m = dim == 1   ? lattice_moment_kind<1>(kernel, dx, h)
+                   : dim == 2 ? lattice_moment_kind<2>(kernel, dx, h)
+                              : lattice_moment_kind<3>(kernel, dx, h);
+  return -double(dim) / (volume * m);
+}
 
 double lattice_kernel_sum(int dim, double dx, double h, KernelKind kernel) {
   return dim == 1 ? lattice_sum_kind<1>(kernel, dx, h)
@@ -196,7 +239,7 @@ SolverSetup build_setup(const CaseConfig& c) {
   }
   for (size_t i = 0; i < c.walls.size(); ++i) {
     fill_box(c.walls[i], D, dx, std::vector<Box>(c.walls.begin(), c.walls.begin() + long(i)), boundary);
-    for (size_t k = normal.size(); k < boundary.size(); ++k) normal.push_back(box_normal(boundary[k], c.walls[i], D));
+    for (size_t k = normal.size(); k < boundary.size(); ++k) normal.push_back(box_normal(boundary[k], c.walls[i], D, c.periodic));
   }
   fluid = remove_near(fluid, boundary, D, 0.5 * dx);
   if (fluid.empty())
@@ -207,10 +250,12 @@ SolverSetup build_setup(const CaseConfig& c) {
 
   // Cell grid over the domain, in absolute coordinates.
   // The kernel's support (2h, or 3h for the quintic) with the margin.
-  s.cell_size = kernel_support_factor(c.scheme.kernel) * h * (1 + kCellMargin);
+  // A periodic axis widens it to a whole number of cells along that axis (case_limits.cpp).
+  s.cell_size = search_cell_size(c);
   for (int d = 0; d < D; ++d) {
     s.grid_origin[d] = c.domain.min[d] + c.origin[d];
-    s.ncell[d] = std::max(1, int(std::ceil((c.domain.max[d] - c.domain.min[d]) / s.cell_size)));
+    s.ncell[d] = search_cells_on(c, d, s.cell_size);
+    s.period[d] = c.periodic[size_t(d)] ? s.ncell[d] : 0;
   }
 
   // Constants.
@@ -249,6 +294,7 @@ SolverSetup build_setup(const CaseConfig& c) {
   if (!(p.wall_D > 0)) p.wall_D = 0.1 * p.c0 * p.c0;
   p.wall_r0 = ph.wall_r0_factor * dx;
   p.clamp_negative_pressure = ph.clamp_negative_pressure;
+  p.p_background = ph.background_pressure;
   p.wall_viscosity = ph.wall_viscosity;
   p.courant = c.time.courant;
   p.rho_min = ph.rho_min;
@@ -261,6 +307,8 @@ SolverSetup build_setup(const CaseConfig& c) {
   p.diffusion_delta = sc.diffusion_delta;
   p.viscosity = sc.viscosity;
   p.nu = sc.nu;
+  if (sc.viscosity == ViscosityKind::laminar)
+    p.laminar_lattice = laminar_lattice_factor(D, dx, h, sc.kernel, p.mass / ph.rho0);
   p.integrator = sc.integrator;
   p.verlet_every = sc.verlet_every;
   p.time_step = sc.time_step;

@@ -17,6 +17,11 @@ SolverSetup build_setup(const CaseConfig& c);
 // (summed over its support, 2h or 3h). A full lattice of particles of mass m has summation
 // density m * S, so m = rho0 / S gives rho0 exactly.
 double lattice_kernel_sum(int dim, double dx, double h, KernelKind kernel = KernelKind::cubic);
+// The factor that makes the laminar viscosity of Morris et al. exact for a quadratic velocity
+// field on the initial lattice (particle volume `volume` = m / rho0): its discrete second moment
+// differs from the integral's -D by a few per cent at h = 1.3 dx, an error that does not shrink
+// with dx at a fixed h/dx (docs/physics.md).
+double laminar_lattice_factor(int dim, double dx, double h, KernelKind kernel, double volume);
 
 // The hydrostatic initial density of a fluid particle at `p` (case frame) for a continuity
 // density: rho0 (1 + rho0 g depth / B)^(1/gamma), the Tait equation (14) solved for

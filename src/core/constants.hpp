@@ -25,7 +25,7 @@ struct Constants {
     Constants c;
     c.kernel = CubicSpline<D, T>::make(p.h);
     c.eos = TaitEos<T>{T(p.rho0), T(1.0 / p.rho0), T(p.B), T(p.c0), T(p.gamma), p.gamma == 7.0,
-                       p.clamp_negative_pressure};
+                       p.clamp_negative_pressure, T(p.p_background)};
     c.visc = ArtificialViscosity<T>{T(p.alpha), T(p.beta), T(p.h), T(p.phi * p.phi)};
     c.wall = WallRepulsion<T>{T(p.wall_D), T(p.wall_r0 * p.wall_r0)};
     for (int d = 0; d < D; ++d) c.gravity[d] = T(p.gravity[d]);

@@ -21,6 +21,11 @@ struct GridFrame {
   double inv_cell_size;
   int n[D];             // cells per axis held here
   int lo[D] = {};       // global index of the first of them (0 for a single process)
+  // Cells of the whole domain along a periodic axis ([domain] periodic), 0 on the others. The
+  // period is a whole number of cells, so the image of a particle is its cell index moved by
+  // period cells (exact in the computational grid), and a process holds a halo of one cell
+  // beyond each end of such an axis (cells -1 and period), filled with the images.
+  int period[D] = {};
 
   GRIDSPH_HD int64_t cell_count() const {
     int64_t c = 1;

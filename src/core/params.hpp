@@ -21,6 +21,8 @@ struct PhysicsParams {
   double wall_D = 0;         // boundary repulsion strength D [m^2/s^2]
   double wall_r0 = 0;        // boundary repulsion range r0 [m]
   bool clamp_negative_pressure = true;  // p = max(p, 0): no tension at the free surface
+  double laminar_lattice = 1;  // the laminar term's lattice factor (laminar_lattice_factor)
+  double p_background = 0;   // added to every EOS pressure (flows without a free surface) [Pa]
   bool wall_viscosity = false;          // artificial viscosity also against (resting) wall particles
   double courant = 0.2;      // dt = courant * min(dt_force, dt_viscous)
   double rho_min = 0;        // a fluid particle whose density leaves [rho_min, rho_max] is removed

@@ -8,10 +8,12 @@
 //   pair_vector      - r_i - r_j in the policy's own way, returned in Real
 //   cell_of          - the search cell of a position
 //   advance          - the position update x += dt v, re-basing cell and offset where needed
+//   shift            - the periodic image: a position moved by a whole number of cells on one axis
 //   to_double / from_double - absolute position in double, for input, output and gauges
 // and one tuning figure, cpu_lanes: how many candidates the CPU's row loops evaluate per SIMD
 // chunk (src/cpu/row_chunks.hpp; measured per mode, docs/performance.md).
 // Physics code is written once against this interface (interaction.hpp, integrate.hpp).
+#include <cmath>
 #include <cstdint>
 
 #include "grid_frame.hpp"
@@ -62,6 +64,19 @@ struct AbsolutePolicy {
   GRIDSPH_HD static void advance(Pos<D>& p, const Vec<D, Vel>& v, double dt, const GridFrame<D>&) {
     const Coord cdt = Coord(dt);
     for (int d = 0; d < D; ++d) p.x[d] = p.x[d] + cdt * Coord(v[d]);
+  }
+  // The image `cells` cells away on axis d: x + cells * cell_size rounded once to Coord, then
+  // stepped by one ulp at a time until its cell is the one `cells` away, so that rounding never
+  // leaves an image outside its cell (an owner's halo layer and the image's cell must agree).
+  // Host only: the exchange shifts packed particles on the host.
+  template <int D>
+  static void shift(Pos<D>& p, int d, int32_t cells, const GridFrame<D>& g) {
+    auto cell = [&](Coord v) { return int32_t(floor((double(v) - g.origin[d]) * g.inv_cell_size)); };
+    const int32_t want = cell(p.x[d]) + cells;
+    Coord y = Coord(double(p.x[d]) + double(cells) * g.cell_size);
+    while (cell(y) < want) y = std::nextafter(y, Coord(1e300));
+    while (cell(y) > want) y = std::nextafter(y, Coord(-1e300));
+    p.x[d] = y;
   }
   template <int D>
   GRIDSPH_HD static Vec<D, double> to_double(const Pos<D>& p, const GridFrame<D>&) {
@@ -143,6 +158,11 @@ struct CellRelativePolicy {
   template <int D>
   GRIDSPH_HD static void advance(Pos<D>& p, const Vec<D, Vel>& v, double dt, const GridFrame<D>& g) {
     for (int d = 0; d < D; ++d) rebase<D>(p, d, p.c[d], double(p.o[d]) + dt * double(v[d]), g);
+  }
+  // The image `cells` cells away on axis d: the cell index moves, the offset stays. Exact.
+  template <int D>
+  static void shift(Pos<D>& p, int d, int32_t cells, const GridFrame<D>&) {
+    p.c[d] += cells;
   }
   template <int D>
   GRIDSPH_HD static Vec<D, double> to_double(const Pos<D>& p, const GridFrame<D>& g) {

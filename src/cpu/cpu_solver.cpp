@@ -392,6 +392,8 @@ class CpuSolver final : public SolverBase<P, D> {
         wd[b] = mdbc ? Real(0) : wall_continuity_of<P, D>(b, w, f, fc, g, kern, k);
       }
     });
+    const auto& img = this->wall_images_;
+    for (size_t k2 = 0; k2 < img.size(); k2 += 2) copy_wall_state<P, D>(w, wd, img[k2], img[k2 + 1]);
     walls_ready_ = true;
   }
   // The walls' density over a step of dt from rho_start at the rate of the last evaluation.

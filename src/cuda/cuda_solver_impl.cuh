@@ -347,6 +347,10 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
              b_.view(), fluid(), fc, g_, kern, st_, wall_drho_.data(), !walls_ready_, phys_.walls == WallKind::mdbc,
              phys_.wall_slip == WallSlip::no_slip);
     });
+    const int ni = int(this->wall_images_.size() / 2);
+    if (ni > 0)
+      launch("wall_images", wall_images_kernel<P, D>, blocks_for(ni, kBlock), kBlock, stream, b_.view(),
+             wall_drho_.data(), static_cast<const int32_t*>(wall_images_dev_.data()), ni);
     walls_ready_ = true;
   }
   void advance_walls(const Real* rho_start, double dt) {
@@ -502,6 +506,8 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     if (fstart_.size() != size_t(ncells_) + 1) fstart_.resize(size_t(ncells_) + 1);
     if (bstart_dev_.size() != size_t(ncells_) + 1) bstart_dev_.resize(size_t(ncells_) + 1);
     upload(bstart_dev_, bstart_, stream);
+    if (wall_images_dev_.size() != this->wall_images_.size()) wall_images_dev_.resize(this->wall_images_.size());
+    if (!this->wall_images_.empty()) upload(wall_images_dev_, this->wall_images_, stream);
     GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
   }
   void regridded() override {
@@ -732,6 +738,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   Fluid f_, scratch_;
   Boundary b_;
   DeviceBuffer<int32_t> perm_, iota_, fstart_, bstart_dev_, flags_, selected_;
+  DeviceBuffer<int32_t> wall_images_dev_;  // periodic axes: the wall images' pairs (SolverBase::wall_images_)
   // The halo store's selections: flags, the indices they select, the sort's inverse.
   DeviceBuffer<uint8_t> flag_a_, flag_b_, flag_c_;
   mutable DeviceBuffer<int32_t> idx_a_, idx_b_, idx_c_;

@@ -86,6 +86,13 @@ __global__ void __launch_bounds__(kBlockPair)
   wall_drho[b] = mdbc ? typename P::Real(0) : wall_continuity_of<P, D, K>(b, w, f, fc, g, kern, k);
 }
 
+// Periodic axes: each wall image takes its original's state (pairs: image, original, ...).
+template <class P, int D>
+__global__ void wall_images_kernel(BoundaryView<P, D> w, typename P::Real* wall_drho, const int32_t* pairs, int n) {
+  const int k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k < n) copy_wall_state<P, D>(w, wall_drho, pairs[2 * k], pairs[2 * k + 1]);
+}
+
 // The walls' density over dt from rho_start (rho_start may be w.rho itself).
 template <class P, int D>
 __global__ void advance_walls_kernel(BoundaryView<P, D> w, const typename P::Real* rho_start,

@@ -50,6 +50,7 @@ struct PhysicsSpec {
   double beta = 1.0;
   double phi_factor = 0.1;     // phi = phi_factor * h
   bool clamp_negative_pressure = true;
+  double background_pressure = 0;  // [Pa], added to the EOS's pressure (flows without a free surface)
   bool wall_viscosity = false;  // artificial viscosity between fluid and wall particles (no-slip-like); off: free slip
   double wall_D = 0;           // 0: 5 |g| H_max (Monaghan 1994)
   double wall_r0_factor = 1.0; // r0 = wall_r0_factor * dx
@@ -96,6 +97,9 @@ struct CaseConfig {
   int dim = 2;
   Vec3d origin{0, 0, 0};       // translation of the whole case [m]
   Box domain;                  // a fluid particle leaving it is removed (the run stops past max_lost_fraction)
+  // [domain] periodic: per axis, whether a particle leaving through one end re-enters at the
+  // other (and the neighbours of one end include the other's particles)
+  std::array<bool, 3> periodic{false, false, false};
   double dx = 0;
   double h_factor = 1.3;       // h = h_factor * dx
   std::vector<Box> fluid;

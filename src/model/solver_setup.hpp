@@ -19,6 +19,11 @@ struct SolverSetup {
   // The cells this process owns, lo .. hi inclusive per axis (global indices); the rest of its
   // cells are the halo of ghost particles. Default (hi < lo): all of them.
   int own_lo[3] = {0, 0, 0}, own_hi[3] = {-1, -1, -1};
+  // Cells of the whole domain along each periodic axis ([domain] periodic), 0 on the others. A
+  // process holds one halo cell beyond each end of a periodic axis (cell_lo = -1 there in a single
+  // process); the whole run's setup (build_setup) holds just the domain's cells, and make_solver
+  // gives a single process its halo (run/make_solver.cpp).
+  int period[3] = {0, 0, 0};
   std::vector<double> fluid_pos;      // dim values per fluid particle [m]
   std::vector<double> fluid_vel;      // dim values per fluid particle [m/s]; empty: at rest
   std::vector<double> boundary_pos;   // dim values per boundary particle [m]

@@ -56,14 +56,15 @@ void Decomposition::owned(int rank, int lo[3], int hi[3]) const {
 void Decomposition::held(int rank, int lo[3], int hi[3]) const {
   owned(rank, lo, hi);
   for (int a = 0; a < dim; ++a) {
-    lo[a] = std::max(0, lo[a] - 1);
-    hi[a] = std::min(ncell[a] - 1, hi[a] + 1);
+    lo[a] = period[a] ? lo[a] - 1 : std::max(0, lo[a] - 1);
+    hi[a] = period[a] ? hi[a] + 1 : std::min(ncell[a] - 1, hi[a] + 1);
   }
 }
 
 int Decomposition::neighbour(int rank, int axis, int dir) const {
   auto c = coords(rank);
   c[size_t(axis)] += dir;
+  if (period[axis]) c[size_t(axis)] = (c[size_t(axis)] + dims[axis]) % dims[axis];
   return rank_at(c);
 }
 

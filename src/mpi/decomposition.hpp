@@ -15,15 +15,20 @@ struct Decomposition {
   int ncell[3] = {1, 1, 1};      // cells of the whole grid per axis
   int dims[3] = {1, 1, 1};       // blocks per axis, dims[0] * dims[1] * dims[2] = ranks
   std::vector<int> cuts[3];      // per axis dims + 1 planes: block i holds cells cuts[i] .. cuts[i + 1] - 1
+  // Periodic axes: the cells of the axis (= ncell), 0 elsewhere. There the end blocks are
+  // neighbours across the wrap (a block spanning the axis is its own), and every block holds a
+  // halo cell on both sides (cells -1 and ncell at the ends, filled with periodic images).
+  int period[3] = {0, 0, 0};
 
   // Block coordinates of a rank (x fastest) and back; rank_at is -1 outside the grid of blocks.
   std::array<int, 3> coords(int rank) const;
   int rank_at(const std::array<int, 3>& c) const;
   // The cells a rank owns, lo .. hi inclusive per axis, and those it holds: owned plus a halo of
-  // one cell where a neighbour is.
+  // one cell where a neighbour is (on both sides of a periodic axis).
   void owned(int rank, int lo[3], int hi[3]) const;
   void held(int rank, int lo[3], int hi[3]) const;
-  // The neighbouring rank below (dir = -1) or above (+1) on an axis, or -1 at the domain's edge.
+  // The neighbouring rank below (dir = -1) or above (+1) on an axis, or -1 at the domain's edge
+  // (across the wrap of a periodic axis, the block at the other end).
   int neighbour(int rank, int axis, int dir) const;
   // The rank that owns a cell.
   int owner(const int cell[3]) const;

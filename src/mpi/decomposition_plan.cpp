@@ -18,6 +18,17 @@ bool inside(const SolverSetup& w, const double* x, const int* lo, const int* hi)
   }
   return true;
 }
+
+// The same, or one of its periodic images inside (a fixed particle whose image lies in a halo
+// cell beyond the end of a periodic axis: the solver makes the image, HostParticles).
+bool image_inside(const SolverSetup& w, const double* x, const int* lo, const int* hi) {
+  for (int d = 0; d < w.dim; ++d) {
+    const int c = cell_on(w, x[d], d), n = w.period[d];
+    const auto in = [&](int k) { return k >= lo[d] && k <= hi[d]; };
+    if (!(in(c) || (n && (in(c - n) || in(c + n))))) return false;
+  }
+  return true;
+}
 }  // namespace
 
 void particle_slabs(const SolverSetup& whole, const std::vector<double>& pos, int stride, std::vector<double> slabs[3]) {
@@ -31,7 +42,9 @@ void particle_slabs(const SolverSetup& whole, const std::vector<double>& pos, in
 Decomposition initial_decomposition(const SolverSetup& whole, int ranks) {
   std::vector<double> slabs[3];
   particle_slabs(whole, whole.fluid_pos, whole.dim, slabs);
-  return decompose(whole.dim, whole.ncell, slabs, ranks);
+  Decomposition dec = decompose(whole.dim, whole.ncell, slabs, ranks);
+  for (int a = 0; a < whole.dim; ++a) dec.period[a] = whole.period[a];
+  return dec;
 }
 
 SolverSetup share_of(const SolverSetup& w, const Decomposition& dec, int rank) {
@@ -51,6 +64,7 @@ SolverSetup share_of(const SolverSetup& w, const Decomposition& dec, int rank) {
     s.ncell[d] = d < D ? held_hi[d] - held_lo[d] + 1 : 1;
     s.own_lo[d] = own_lo[d];
     s.own_hi[d] = own_hi[d];
+    s.period[d] = w.period[d];
   }
   for (size_t i = 0; i < w.n_fluid(); ++i) {
     const double* x = &w.fluid_pos[i * size_t(D)];
@@ -63,7 +77,7 @@ SolverSetup share_of(const SolverSetup& w, const Decomposition& dec, int rank) {
   }
   for (size_t i = 0; i < w.n_boundary(); ++i) {
     const double* x = &w.boundary_pos[i * size_t(D)];
-    if (!inside(w, x, held_lo, held_hi)) continue;
+    if (!image_inside(w, x, held_lo, held_hi)) continue;
     s.boundary_pos.insert(s.boundary_pos.end(), x, x + D);
     if (!w.boundary_normal.empty())
       s.boundary_normal.insert(s.boundary_normal.end(), &w.boundary_normal[i * size_t(D)],
@@ -85,11 +99,11 @@ std::vector<RankShare> plan_shares(const SolverSetup& w, const Decomposition& de
       const double* x = &w.fluid_pos[i * size_t(w.dim)];
       if (inside(w, x, s.own_lo, s.own_hi))
         ++s.fluid;
-      else if (inside(w, x, held_lo, held_hi))
+      else if (image_inside(w, x, held_lo, held_hi))
         ++s.halo_fluid;
     }
     for (size_t i = 0; i < w.n_boundary(); ++i)
-      if (inside(w, &w.boundary_pos[i * size_t(w.dim)], held_lo, held_hi)) ++s.boundary;
+      if (image_inside(w, &w.boundary_pos[i * size_t(w.dim)], held_lo, held_hi)) ++s.boundary;
   }
   return out;
 }

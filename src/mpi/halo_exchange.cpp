@@ -1,6 +1,8 @@
 #include "mpi/halo_exchange.hpp"
 
+#include <chrono>
 #include <cstring>
+#include <string>
 #include <stdexcept>
 
 #include "core/particle_fields.hpp"
@@ -8,8 +10,6 @@
 namespace gridsph::mpi {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 std::string serialise(const PackedParticles& p) {
   std::string s(12 + p.bytes.size(), '\0');
@@ -40,102 +40,35 @@ int tag_of(int kind, int axis) { return 100 + 16 * kind + 2 * axis; }
 
 }  // namespace
 
-HaloExchange::HaloExchange(const Comm& comm, const Decomposition& dec) : comm_(comm) { set_decomposition(dec); }
-
-void HaloExchange::set_decomposition(const Decomposition& dec) {
-  dec_ = dec;
-  dec_.owned(comm_.rank(), own_lo_, own_hi_);
+ExchangeBlock HaloExchange::block_of(const Decomposition& dec, int rank) {
+  ExchangeBlock b;
+  b.dim = dec.dim;
+  dec.owned(rank, b.own_lo, b.own_hi);
   for (int a = 0; a < 3; ++a) {
-    lower_[a] = a < dec_.dim ? dec_.neighbour(comm_.rank(), a, -1) : -1;
-    upper_[a] = a < dec_.dim ? dec_.neighbour(comm_.rank(), a, +1) : -1;
+    b.lower[a] = a < dec.dim ? dec.neighbour(rank, a, -1) : -1;
+    b.upper[a] = a < dec.dim ? dec.neighbour(rank, a, +1) : -1;
+    b.period[a] = a < dec.dim ? dec.period[a] : 0;
   }
+  return b;
 }
 
-// Sends to_lower down and to_upper up, receives what the neighbours send this way. Returns
-// nothing useful; counts bytes.
-std::string HaloExchange::exchange_with_neighbours(int axis, const PackedParticles& to_lower,
-                                                   const PackedParticles& to_upper, PackedParticles& from_lower,
-                                                   PackedParticles& from_upper, int tag) {
-  const int lo = lower_[axis] >= 0 ? lower_[axis] : MPI_PROC_NULL;
-  const int hi = upper_[axis] >= 0 ? upper_[axis] : MPI_PROC_NULL;
+HaloExchange::HaloExchange(const Comm& comm, const Decomposition& dec)
+    : LayerExchange(block_of(dec, comm.rank())), comm_(comm) {}
+
+void HaloExchange::set_decomposition(const Decomposition& dec) { set_block(block_of(dec, comm_.rank())); }
+
+// Sends to_lower down and to_upper up, receives what the neighbours send this way; counts bytes.
+void HaloExchange::swap(int axis, int kind, const PackedParticles& to_lower, const PackedParticles& to_upper,
+                        PackedParticles& from_lower, PackedParticles& from_upper) {
+  const int tag = tag_of(kind, axis);
+  const int lower = neighbour_below(axis), upper = neighbour_above(axis);
+  const int lo = lower >= 0 ? lower : MPI_PROC_NULL;
+  const int hi = upper >= 0 ? upper : MPI_PROC_NULL;
   const std::string down = lo != MPI_PROC_NULL ? serialise(to_lower) : std::string();
   const std::string up = hi != MPI_PROC_NULL ? serialise(to_upper) : std::string();
   from_upper = deserialise(comm_.sendrecv(down, lo, hi, tag));
   from_lower = deserialise(comm_.sendrecv(up, hi, lo, tag + 4));
   stats_.bytes_sent += (long long)(down.size() + up.size());
-  return {};
-}
-
-void HaloExchange::exchange_particles(HaloStore& s) {
-  const auto t0 = Clock::now();
-  ++stats_.steps;
-  s.drop_ghosts_and_lost();
-  // Migration, axis by axis: what left the block below or above goes to that neighbour.
-  for (int a = 0; a < dec_.dim; ++a) {
-    if (dec_.dims[a] == 1) continue;
-    PackedParticles below, above, from_lower, from_upper;
-    s.take_outside(a, own_lo_[a], own_hi_[a], below, above);
-    if ((below.count && lower_[a] < 0) || (above.count && upper_[a] < 0))
-      throw std::runtime_error("halo exchange: a particle outside the domain was not removed");
-    stats_.migrated += (long long)(below.count + above.count);
-    exchange_with_neighbours(a, below, above, from_lower, from_upper, tag_of(0, a));
-    s.append(from_lower, false, nullptr);
-    s.append(from_upper, false, nullptr);
-  }
-  // Ghosts, axis by axis: the layer next to each neighbour, ghosts of earlier axes included.
-  for (int a = 0; a < dec_.dim; ++a) {
-    sent_lo_[a].index.clear();
-    sent_hi_[a].index.clear();
-    recv_lo_[a].index.clear();
-    recv_hi_[a].index.clear();
-    if (dec_.dims[a] == 1) continue;
-    PackedParticles down, up, from_lower, from_upper;
-    if (lower_[a] >= 0) s.pack_layer(a, own_lo_[a], kHalo, down, sent_lo_[a]);
-    if (upper_[a] >= 0) s.pack_layer(a, own_hi_[a], kHalo, up, sent_hi_[a]);
-    exchange_with_neighbours(a, down, up, from_lower, from_upper, tag_of(1, a));
-    s.append(from_lower, true, &recv_lo_[a]);
-    s.append(from_upper, true, &recv_hi_[a]);
-    stats_.ghosts += (long long)(from_lower.count + from_upper.count);
-  }
-  stats_.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-void HaloExchange::after_sort(HaloStore& s) {
-  for (int a = 0; a < dec_.dim; ++a)
-    for (ParticleSelection* sel : {&sent_lo_[a], &sent_hi_[a], &recv_lo_[a], &recv_hi_[a]}) s.remap(*sel);
-}
-
-void HaloExchange::refresh_ghosts(HaloStore& s) {
-  const auto t0 = Clock::now();
-  for (int a = 0; a < dec_.dim; ++a) {
-    if (dec_.dims[a] == 1) continue;
-    PackedParticles down, up, from_lower, from_upper;
-    if (lower_[a] >= 0) s.pack(sent_lo_[a], kRefresh, down);
-    if (upper_[a] >= 0) s.pack(sent_hi_[a], kRefresh, up);
-    exchange_with_neighbours(a, down, up, from_lower, from_upper, tag_of(2, a));
-    if (from_lower.count != recv_lo_[a].index.size() || from_upper.count != recv_hi_[a].index.size())
-      throw std::runtime_error("halo exchange: a neighbour refreshed another number of ghosts than it sent");
-    s.unpack(recv_lo_[a], from_lower);
-    s.unpack(recv_hi_[a], from_upper);
-  }
-  s.ghosts_refreshed();
-  stats_.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-void HaloExchange::refresh_derived(HaloStore& s) {
-  const auto t0 = Clock::now();
-  for (int a = 0; a < dec_.dim; ++a) {
-    if (dec_.dims[a] == 1) continue;
-    PackedParticles down, up, from_lower, from_upper;
-    if (lower_[a] >= 0) s.pack_derived(sent_lo_[a], down);
-    if (upper_[a] >= 0) s.pack_derived(sent_hi_[a], up);
-    exchange_with_neighbours(a, down, up, from_lower, from_upper, tag_of(3, a));
-    if (from_lower.count != recv_lo_[a].index.size() || from_upper.count != recv_hi_[a].index.size())
-      throw std::runtime_error("halo exchange: a neighbour sent derived values of another number of ghosts");
-    s.unpack_derived(recv_lo_[a], from_lower);
-    s.unpack_derived(recv_hi_[a], from_upper);
-  }
-  stats_.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 void HaloExchange::reduce(ForceSummary& r) {

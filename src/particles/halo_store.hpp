@@ -44,6 +44,10 @@ class HaloStore {
   virtual void unpack(const ParticleSelection& sel, const PackedParticles& in) = 0;
   // After the sort: a selection made before it, mapped to its particles' new places.
   virtual void remap(ParticleSelection& sel) const = 0;
+  // Particles that crossed the wrap of a periodic axis (packed with their positions): moved by
+  // `cells` cells on `axis` (the period, up or down), exactly as the policy moves an image
+  // (P::shift).
+  virtual void shift(PackedParticles& p, int axis, int cells) const = 0;
   // After unpack of the refreshed fields: recompute what the force pass derives from them.
   virtual void ghosts_refreshed() = 0;
   // Values a scheme derives per particle from its neighbours within the force pass (Antuono's

@@ -31,6 +31,7 @@ GridFrame<D> make_frame(const SolverSetup& s) {
     g.origin[d] = s.grid_origin[d];
     g.n[d] = s.ncell[d];
     g.lo[d] = s.cell_lo[d];
+    g.period[d] = s.period[d];
   }
   g.cell_size = s.cell_size;
   g.inv_cell_size = 1.0 / s.cell_size;
@@ -109,6 +110,59 @@ struct HostParticles {
       }
     }
     walls_have_state = s.physics.walls != WallKind::repulsive;
+    add_periodic_images(g);
+  }
+
+  // A frame with periodic axes: the boundary particles in its cells, each followed by those of
+  // its images (moved by the period on one periodic axis or more, P::shift) that fall in them, so
+  // that the halo cell beyond one end of a periodic axis holds the walls of the other end. An
+  // image keeps its original's id and state: a snapshot and a checkpoint take only the owned
+  // cells, where no image lies. Nothing happens without a periodic axis.
+  void add_periodic_images(const GridFrame<D>& g) {
+    bool periodic = false;
+    for (int d = 0; d < D; ++d) periodic = periodic || g.period[d] > 0;
+    if (!periodic) return;
+    const auto bv = boundary_view();
+    std::vector<int32_t> from;
+    std::vector<typename P::template Pos<D>> at;
+    int combos = 1;
+    for (int d = 0; d < D; ++d) combos *= 3;
+    for (int i = 0; i < bv.n; ++i) {
+      const auto base = P::template load<D>(bv.x, bv.cell, i);
+      for (int k = 0, ok = 1; k < combos; ++k, ok = 1) {
+        auto pos = base;
+        for (int d = 0, r = k; d < D; ++d, r /= 3) {
+          const int s = r % 3 - 1;  // -1, 0, +1 periods (k = (combos - 1) / 2: the original)
+          if (s && !g.period[d]) ok = 0;
+          if (s && ok) P::shift(pos, d, s * g.period[d], g);
+        }
+        if (ok && g.inside(P::cell_of(pos, g))) {
+          from.push_back(i);
+          at.push_back(pos);
+        }
+      }
+    }
+    compact_host(b, from);
+    const auto nv = boundary_view();
+    for (size_t k = 0; k < at.size(); ++k) P::template store<D>(nv.x, nv.cell, int(k), at[k]);
+  }
+
+  // A fluid particle's position with its periodic axes brought back into the domain's cells
+  // (between its drift and the next exchange, an own particle may lie in a halo cell).
+  static typename P::template Pos<D> wrapped(typename P::template Pos<D> pos, const GridFrame<D>& g) {
+    for (int d = 0; d < D; ++d) {
+      if (!g.period[d]) continue;
+      const int32_t c = P::cell_of(pos, g)[d];
+      if (c < 0) P::shift(pos, d, g.period[d], g);
+      if (c >= g.period[d]) P::shift(pos, d, -g.period[d], g);
+    }
+    return pos;
+  }
+  // Every fluid particle wrapped so (a loaded checkpoint, before each process keeps its own).
+  void wrap_fluid(const GridFrame<D>& g) {
+    const auto fv = fluid_view();
+    for (int i = 0; i < fv.n; ++i)
+      P::template store<D>(fv.x, fv.cell, i, wrapped(P::template load<D>(fv.x, fv.cell, i), g));
   }
 
   // The particles this process owns (all of them in a single process): fluid, then boundary
@@ -137,8 +191,10 @@ struct HostParticles {
     out.p.assign(all, 0.0);
     out.id.resize(all);
     out.type.assign(all, 0);
+    // own particles inside the domain on a periodic axis; ghosts where they are (images)
     auto put_fluid = [&](size_t k, int32_t i) {
-      const auto xd = P::to_double(P::template load<D>(fv.x, fv.cell, i), g);
+      const auto pos = P::template load<D>(fv.x, fv.cell, i);
+      const auto xd = P::to_double(fv.ghost[i] ? pos : wrapped(pos, g), g);
       for (int d = 0; d < D; ++d) {
         out.pos[3 * k + d] = xd[d];
         out.vel[3 * k + d] = double(fv.v[d][i]);

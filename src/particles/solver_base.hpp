@@ -8,6 +8,9 @@
 // transfers between its own arrays and the host copy, and the bytes it holds beyond them.
 #include <cmath>
 #include <algorithm>
+#include <cstring>
+#include <string_view>
+#include <type_traits>
 #include <istream>
 #include <limits>
 #include <utility>
@@ -27,6 +30,7 @@
 #include "particles/host_packing.hpp"
 #include "particles/host_particles.hpp"
 #include "particles/particle_exchange.hpp"
+#include "particles/periodic_exchange.hpp"
 #include "particles/phase_clock.hpp"
 
 namespace gridsph {
@@ -51,6 +55,7 @@ class SolverBase : public Solver, public HaloStore {
                                                                               : std::numeric_limits<Real>::max()) {
     hp_.init(s, g_);
     hp_.sort_boundary(g_, bstart_, decomposed_);  // boundary particles never move: sorted once
+    find_wall_images();
   }
 
   std::string precision() const final { return P::name; }
@@ -66,7 +71,8 @@ class SolverBase : public Solver, public HaloStore {
     return double(k_.courant) * evaluate(dt_prev).dt_min;
   }
 
-  // A decomposed run's exchange (src/mpi); null: a single process.
+  // A decomposed run's exchange (src/mpi); null: a single process (which makes its own when its
+  // frame has a periodic axis: particles/periodic_exchange.hpp).
   void attach_exchange(ParticleExchange* e) override { exchange_ = e; }
   // Kick (2/2) and drift.
   void end_step(double dt) final {
@@ -113,19 +119,25 @@ class SolverBase : public Solver, public HaloStore {
     std::vector<int32_t> fluid, boundary;
     ExtraRows rows{nullptr, hp_.nf()};
     if (decomposed()) {
+      hp_.wrap_fluid(g_);  // a particle saved beyond the end of a periodic axis belongs at the other
       const auto fv = hp_.fluid_view();
       const auto bv = hp_.boundary_view();
       for (int i = 0; i < fv.n; ++i)
         if (own_.contains(P::cell_of(P::template load<D>(fv.x, fv.cell, i), g_))) fluid.push_back(i);
-      for (int i = 0; i < bv.n; ++i)
-        if (g_.inside(P::cell_of(P::template load<D>(bv.x, bv.cell, i), g_))) boundary.push_back(i);
       compact_host(hp_.f, fluid);
-      compact_host(hp_.b, boundary);
       rows.keep = &fluid;
+      if (periodic()) {
+        hp_.add_periodic_images(g_);  // the saved walls are the owned ones: this block's and their images
+      } else {
+        for (int i = 0; i < bv.n; ++i)
+          if (g_.inside(P::cell_of(P::template load<D>(bv.x, bv.cell, i), g_))) boundary.push_back(i);
+        compact_host(hp_.b, boundary);
+      }
     }
     if (hp_.nb() != nb_case)
       throw std::runtime_error(fmt::format("checkpoint: {} boundary particles where the case has {}", hp_.nb(), nb_case));
     hp_.sort_boundary(g_, bstart_, decomposed_);
+    find_wall_images();
     push();
     load_extra(in, rows);
   }
@@ -137,6 +149,7 @@ class SolverBase : public Solver, public HaloStore {
     own_ = owned_box(local);
     hp_.init_boundary(local, g_);
     hp_.sort_boundary(g_, bstart_, true);
+    find_wall_images();
     regridded();
   }
 
@@ -154,6 +167,12 @@ class SolverBase : public Solver, public HaloStore {
   // step's second evaluation at the half-step positions does again (then the predicted
   // particles migrate with their step's start values, and the ghosts are made of them).
   ForceSummary evaluate(double dt_prev) {
+    if (!exchange_ && periodic()) {  // a single process: its own neighbour across the wraps
+      int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0}, period[3] = {0, 0, 0};
+      for (int d = 0; d < D; ++d) lo[d] = own_.lo[d], hi[d] = own_.hi[d], period[d] = g_.period[d];
+      periodic_exchange_ = std::make_unique<PeriodicExchange>(D, lo, hi, period);
+      exchange_ = periodic_exchange_.get();
+    }
     if (exchange_) exchange_->exchange_particles(*this);
     sort();
     if (exchange_) exchange_->after_sort(*this);
@@ -247,8 +266,81 @@ class SolverBase : public Solver, public HaloStore {
     if (!in) throw std::runtime_error(fmt::format("checkpoint: the array '{}' is truncated", name));
   }
 
-  // A process of a decomposed run: its cells are not all there is.
+  // Pairs (image, original) of the boundary particles in a halo cell beyond the end of a periodic
+  // axis and the owned particle they are the image of (the same id), in image order: dynamic walls
+  // copy the original's state to them (copy_wall_state). Empty without a periodic axis.
+  void find_wall_images() {
+    wall_images_.clear();
+    if (!periodic()) return;
+    const auto bv = hp_.boundary_view();
+    std::vector<int32_t> owned_at;  // id - lowest id -> index of the owned particle
+    uint32_t lo = ~0u, hi = 0;
+    for (int i = 0; i < bv.n; ++i) lo = std::min(lo, bv.id[i]), hi = std::max(hi, bv.id[i]);
+    if (bv.n == 0) return;
+    owned_at.assign(size_t(hi - lo) + 1, -1);
+    auto owned = [&](int i) { return own_.contains(P::cell_of(P::template load<D>(bv.x, bv.cell, i), g_)); };
+    for (int i = 0; i < bv.n; ++i)
+      if (owned(i)) owned_at[bv.id[i] - lo] = i;
+    for (int i = 0; i < bv.n; ++i) {
+      if (owned(i)) continue;
+      const int32_t o = owned_at[bv.id[i] - lo];
+      if (o >= 0) wall_images_.push_back(i), wall_images_.push_back(o);  // else another process's
+    }
+  }
+
+  // A process of a decomposed run: its cells are not all there is. (A single process with a
+  // periodic axis is one: its halo holds the images.)
   bool decomposed() const { return decomposed_; }
+  bool periodic() const {
+    for (int d = 0; d < D; ++d)
+      if (g_.period[d]) return true;
+    return false;
+  }
+
+  // HaloStore: the packed particles' positions (the fields x and cell, the list's first) moved by
+  // `cells` on `axis`, in this policy's own way. One implementation for every backend: whatever
+  // packs them, the bytes are laid out by the field list in the policy's types.
+  void shift(PackedParticles& p, int axis, int cells) const final {
+    using Fluid = typename HostParticles<P, D>::Fluid;
+    Coord* x[D] = {};
+    int32_t* cell[D] = {};
+    size_t at = 0;
+    static const Fluid layout;  // empty: its visit gives the fields' order and types
+    Fluid::visit(
+        [&](auto tag, const auto& vec) {
+          if (!(tag.flags & p.flags)) return;
+          using T = typename std::decay_t<decltype(vec)>::value_type;
+          const int d = tag.axis;
+          if constexpr (std::is_same_v<T, Coord>)
+            if (d >= 0 && d < D && std::string_view(tag.name) == "x") x[d] = reinterpret_cast<Coord*>(p.bytes.data() + at);
+          if constexpr (std::is_same_v<T, int32_t>)
+            if (d >= 0 && d < D && std::string_view(tag.name) == "cell")
+              cell[d] = reinterpret_cast<int32_t*>(p.bytes.data() + at);
+          at += p.count * sizeof(T);
+        },
+        layout);
+    for (int d = 0; d < D; ++d)
+      if (!x[d] || (P::cell_relative && !cell[d])) throw std::logic_error("shift: particles packed without their positions");
+    for (size_t k = 0; k < p.count; ++k) {
+      typename P::template Pos<D> pos;
+      Coord xs[D];
+      int32_t cs[D] = {};
+      for (int d = 0; d < D; ++d) {
+        std::memcpy(&xs[d], x[d] + k, sizeof(Coord));
+        if (P::cell_relative) std::memcpy(&cs[d], cell[d] + k, sizeof(int32_t));
+      }
+      Coord* xp[D];
+      int32_t* cp[D];
+      for (int d = 0; d < D; ++d) xp[d] = &xs[d], cp[d] = &cs[d];
+      pos = P::template load<D>(xp, cp, 0);
+      P::shift(pos, axis, cells, g_);
+      P::template store<D>(xp, cp, 0, pos);
+      for (int d = 0; d < D; ++d) {
+        std::memcpy(x[d] + k, &xs[d], sizeof(Coord));
+        if (P::cell_relative) std::memcpy(cell[d] + k, &cs[d], sizeof(int32_t));
+      }
+    }
+  }
 
   // ---- removed particles and failure reports -------------------------------------------------
   // The fluid particles at these indices of hp_ (in the order before the reorder) are removed:
@@ -296,10 +388,12 @@ class SolverBase : public Solver, public HaloStore {
   bool decomposed_;
   mutable HostParticles<P, D> hp_;
   std::vector<int32_t> bstart_;  // boundary cell table (ncells_ + 1)
+  std::vector<int32_t> wall_images_;  // periodic axes: image, original, image, original, ... (find_wall_images)
   std::unique_ptr<PhaseClock> clock_;
   Real rho_min_, rho_max_;        // the density range of a fluid particle (physics.rho_min/max)
   std::vector<LostParticle> lost_;  // removed since the last take_lost()
   ParticleExchange* exchange_ = nullptr;
+  std::unique_ptr<ParticleExchange> periodic_exchange_;  // a single process's, with periodic axes
   size_t ghosts_ = 0;  // ghost particles in the arrays (a decomposed run's halo; backends keep it)
 };
 

@@ -44,7 +44,9 @@ TEST(DynamicWalls, TankNormalsPointToTheNearestPointOfTheFace) {
     EXPECT_NEAR(nz, qz - z, 1e-12) << x << " " << z;
     if (x < 0 && z < 0) {
       ++corners;
-      if (std::abs(x - z) < 1e-9) EXPECT_NEAR(nx, nz, 1e-12);  // the diagonal: the bisector
+      if (std::abs(x - z) < 1e-9) {
+        EXPECT_NEAR(nx, nz, 1e-12);  // the diagonal: the bisector
+      }
     } else if (z < 0 && x > 0 && x < L) {
       ++faces;
       EXPECT_EQ(nx, 0.0);
@@ -99,7 +101,7 @@ TEST_P(DynamicWallsStill, HoldStillWaterWithItsHydrostaticWallPressure) {
     const Snapshot out = run_until(*solver, 0.5);
     ASSERT_EQ(out.n_fluid, s.n_fluid());
     // Wall pressure in five depth bands of the side walls' first layer (both walls).
-    const auto side = wall_pressures(out, [&](double x, double z) { return (x < 0 && x > -dx) || (x > L && x < L + dx); });
+    const auto side = wall_pressures(out, [&](double x, double) { return (x < 0 && x > -dx) || (x > L && x < L + dx); });
     double worst = 0;
     for (int band = 0; band < 5; ++band) {
       const double z0 = kH * band / 5, z1 = kH * (band + 1) / 5;

@@ -10,6 +10,7 @@ Run by ctest with GRIDSPH_BIN and GRIDSPH_SOURCE_DIR set; prints 'N passed, M fa
 """
 import csv
 import filecmp
+import glob
 import json
 import os
 import signal
@@ -203,6 +204,34 @@ def test_check_writes_the_wall_normals_for_paraview():
     # the ghost node x + 2 n of the first floor layer lies dx/2 above the floor, in the water
     first = bottom & (dist < 0.5 * 0.05715 / 32 * 1.01)
     assert first.sum() > 10 and np.allclose((pts + 2 * normal)[first, 1], 0.5 * 0.05715 / 32)
+
+
+def test_periodic_channel_shows_every_particle_inside_with_its_id():
+    # a 45 degree slope: within 1000 steps the layer moves a few cells, across the wrap at x = 0.2
+    case = os.path.join(SRC, "cases", "periodic_channel_2d.toml")
+    r = run(["check", case])
+    assert r.returncode == 0 and "periodic    x (30 cells)" in r.stdout, r.stdout
+    out = os.path.join(TMP, "periodic")
+    r = run(["run", case, "--out", out, "--quiet", "--max-steps", "1000", "--set", "physics.gravity=[9.81,-9.81]"])
+    assert r.returncode == 130, r.stderr  # --max-steps stops as an interruption does
+    import vtk  # python3-vtk9
+    from vtk.util.numpy_support import vtk_to_numpy
+    import numpy as np
+    def x_by_id(frame):
+        rd = vtk.vtkXMLPolyDataReader()
+        rd.SetFileName(frame)
+        rd.Update()
+        poly = rd.GetOutput()
+        ids = vtk_to_numpy(poly.GetPointData().GetArray("id"))
+        fluid = ids < 1600  # fluid ids 0 .. 1599, the floor's after them
+        assert fluid.sum() == 1600 and len(set(ids[fluid].tolist())) == 1600, "fluid ids lost or repeated"
+        x = vtk_to_numpy(poly.GetPoints().GetData())[fluid, 0]
+        return x[np.argsort(ids[fluid])]
+    first = x_by_id(os.path.join(out, "frames", "frame_000000.vtp"))
+    last = x_by_id(sorted(glob.glob(os.path.join(out, "frames", "last_step_*.vtp")))[-1])
+    assert (last >= 0).all() and (last < 0.2).all(), "a particle is shown outside the box"
+    assert (last < first - 0.1).sum() > 10, "no particle crossed the wrap (re-entered at x = 0)"
+    assert "periodic = [true, false]" in open(os.path.join(out, "case.toml")).read()
 
 
 def test_every_shipped_case_runs():

@@ -356,6 +356,43 @@ def test_modern_scheme_on_two_ranks_of_the_emulated_device():
     assert same, rms
 
 
+CHANNEL = os.path.join(SRC, "cases", "periodic_channel_2d.toml")
+DX_CHANNEL = 0.0025
+
+
+def test_periodic_channel_agrees_on_1_2_and_3_ranks():
+    """A periodic axis split among processes: the end blocks are neighbours across the wrap, the
+    particles crossing it migrate there and keep their ids, and the images are the same ghosts a
+    single process makes of itself: bit-identical on 2 and 3 ranks (CPU, grid and double), and on
+    2 ranks of the emulated device against one; a checkpoint of 1 process resumes on 2."""
+    # a steep slope (45 degrees), so that within 1000 steps the layer moves a few cells: across the
+    # cuts and the wrap
+    steps = ["--max-steps", "1000", "--set", "physics.gravity=[9.81,-9.81]"]
+    for mode in ("grid", "double"):
+        ref = run_case(0, os.path.join(TMP, f"per_s_{mode}"), [CHANNEL, "-p", mode] + steps)
+        for ranks in (2, 3):
+            out = run_case(ranks, os.path.join(TMP, f"per_p{ranks}_{mode}"), [CHANNEL, "-p", mode] + steps)
+            same, rms = agreement(ref, out, DX_CHANNEL)
+            moved = migrated(out)
+            print(f"  periodic channel {mode} on {ranks} ranks: bit-identical {same}, rms/dx {rms:.3g}, "
+                  f"{moved:.0f} migrations")
+            assert moved > 10, "no particle changed process: the test proves nothing"
+            assert same, f"periodic channel on {ranks} ranks differs from one process: rms/dx {rms:.3g}"
+            check_gauges_agree(ref, out)
+    part = run_case(0, os.path.join(TMP, "per_res"), [CHANNEL, "-p", "grid"] + steps[2:] + ["--max-steps", "500"])
+    r = mpirun(2, ["run", "--resume", part, "--quiet", "--threads", "1", "--max-steps", "500"])
+    assert r.returncode == 130, r.stderr[-2000:]
+    same, rms = agreement(os.path.join(TMP, "per_s_grid"), part, DX_CHANNEL)
+    assert same, f"periodic 1 -> 2 ranks resumed: rms/dx {rms:.3g}"
+    if EMU and os.path.exists(EMU):
+        cuda = [CHANNEL, "-b", "cuda"] + steps[2:] + ["--max-steps", "300"]
+        one = run_case(0, os.path.join(TMP, "per_cuda1"), cuda, EMU)
+        two = run_case(2, os.path.join(TMP, "per_cuda2"), cuda, EMU)
+        same, rms = agreement(one, two, DX_CHANNEL)
+        print(f"  periodic channel on the emulated device, 2 ranks: rms/dx {rms:.3g}, bit-identical {same}")
+        assert same, rms
+
+
 def test_a_grid_too_small_for_the_ranks_is_refused():
     # dx = 0.03 m: 6 x 9 search cells, and no way to give 5 blocks two cells each
     coarse = ["--set", "resolution.dx=0.03", "--set", "tank.layers=1", "--set", "domain.min=[-0.1,-0.1]",

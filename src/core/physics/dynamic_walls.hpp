@@ -201,4 +201,17 @@ GRIDSPH_HD_INLINE Real advance_wall_density(Real rho_start, Real drho, Real dt, 
   return gmax(rho_start + dt * drho, rho0);
 }
 
+// A wall particle's periodic image (the copy of it in a halo cell beyond the other end of a
+// periodic axis, particles/host_particles.hpp) takes the state of its original, whose ghost node
+// and fluid neighbours are complete (the image's are cut by the halo's edge): density, pressure,
+// velocity and drho/dt, so that the images also advance as their originals do.
+template <class P, int D>
+GRIDSPH_HD_INLINE void copy_wall_state(const BoundaryView<P, D>& w, typename P::Real* wall_drho, int image,
+                                       int original) {
+  w.rho[image] = w.rho[original];
+  w.p[image] = w.p[original];
+  for (int d = 0; d < D; ++d) w.v[d][image] = w.v[d][original];
+  wall_drho[image] = wall_drho[original];
+}
+
 }  // namespace gridsph

@@ -71,7 +71,7 @@ struct SchemeTerms {
     s.courant = T(p.courant);
     s.visc = ArtificialViscosity<T>{laminar ? T(0) : T(p.alpha), laminar ? T(0) : T(p.beta), T(p.h),
                                     T(p.phi * p.phi)};
-    s.laminar = laminar ? T(4 * p.nu * p.mass) : T(0);
+    s.laminar = laminar ? T(4 * p.nu * p.mass * p.laminar_lattice) : T(0);
     s.eta2 = T(0.01 * p.h * p.h);
     const bool diffusion = p.density == DensityKind::continuity && p.diffusion != DiffusionKind::none;
     s.ddt = diffusion ? T(2 * p.diffusion_delta * p.h * p.c0 * p.mass) : T(0);
@@ -89,7 +89,7 @@ struct SchemeTerms {
     const bool mdbc = p.walls == WallKind::mdbc;
     s.backstop = WallRepulsion<T>{mdbc ? T(p.wall_D) : T(0), T(0.5625 * p.dx * p.dx)};
     s.eos = TaitEos<T>{T(p.rho0), T(1.0 / p.rho0), T(p.B), T(p.c0), T(p.gamma), p.gamma == 7.0,
-                       p.clamp_negative_pressure};
+                       p.clamp_negative_pressure, T(p.p_background)};
     for (int d = 0; d < D; ++d) s.gravity[d] = T(p.gravity[d]);
     s.dt_nu = laminar ? T(0.125 * p.h * p.h / p.nu) : T(1e30);
     s.dualsphysics_dt = p.time_step == TimeStepKind::dualsphysics;
