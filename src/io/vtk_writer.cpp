@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -21,7 +23,7 @@ static_assert(std::endian::native == std::endian::little, "write_vtp assumes a l
 namespace {
 
 struct ArrayDesc {
-  const char* name;
+  std::string name;  // XML-escaped where it comes from the user
   const char* type;
   int comps;
   uint64_t bytes;  // payload size, without the UInt64 length header
@@ -83,18 +85,10 @@ void write_block(AtomicFile& f, size_t n, F value_of) {
   f.write(buf.data(), buf.size() * sizeof(Out));
 }
 
-}  // namespace
-
-void write_vtp(const std::string& path, const Snapshot& s) {
-  const size_t n = s.size();  // this process's particles (a snapshot's ghosts, after them, are not written)
-  if (s.pos.size() < 3 * n || s.vel.size() < 3 * n || s.rho.size() < n || s.p.size() < n || s.id.size() < n ||
-      s.type.size() < n)
-    throw std::runtime_error(fmt::format("write_vtp {}: snapshot arrays do not match {} particles", path, n));
-
-  // Order of the blocks in the appended section; offsets are cumulative incl. 8-byte headers.
-  const ArrayDesc pd[] = {{"velocity", "Float64", 3, 24 * n}, {"density", "Float64", 1, 8 * n},
-                          {"pressure", "Float64", 1, 8 * n},  {"type", "UInt8", 1, 1 * n},
-                          {"id", "UInt32", 1, 4 * n},         {"speed", "Float64", 1, 8 * n}};
+// The XML of a point cloud of n points up to its appended data: `point_data` as the PointData
+// arrays (opening with `point_data_attrs`), then the points and one vertex per point, every block
+// appended in that order (offsets cumulative, each with its 8-byte length header).
+std::string points_header(size_t n, const char* point_data_attrs, const std::vector<ArrayDesc>& point_data) {
   uint64_t off = 0;
   std::string xml;
   auto array_tag = [&](const ArrayDesc& a) {
@@ -109,17 +103,38 @@ void write_vtp(const std::string& path, const Snapshot& s) {
   xml += fmt::format(
       "    <Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
       "NumberOfPolys=\"0\">\n", n);
-  xml += "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n";
-  for (const auto& a : pd) array_tag(a);
+  xml += fmt::format("      <PointData{}>\n", point_data_attrs);
+  for (const auto& a : point_data) array_tag(a);
   xml += "      </PointData>\n      <Points>\n";
   array_tag({"Points", "Float64", 3, 24 * n});
   xml += "      </Points>\n      <Verts>\n";
   array_tag({"connectivity", "Int64", 1, 8 * n});
   array_tag({"offsets", "Int64", 1, 8 * n});
   xml += "      </Verts>\n    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _";
+  return xml;
+}
 
+// After the PointData blocks: the points (3 n values of pos), the vertices and the closing tags.
+void write_points_tail(AtomicFile& f, size_t n, const double* pos) {
+  write_block<double>(f, 3 * n, [&](size_t i) { return pos[i]; });
+  write_block<int64_t>(f, n, [](size_t i) { return int64_t(i); });
+  write_block<int64_t>(f, n, [](size_t i) { return int64_t(i + 1); });
+  f.write("\n  </AppendedData>\n</VTKFile>\n");
+}
+
+}  // namespace
+
+void write_vtp(const std::string& path, const Snapshot& s) {
+  const size_t n = s.size();  // this process's particles (a snapshot's ghosts, after them, are not written)
+  if (s.pos.size() < 3 * n || s.vel.size() < 3 * n || s.rho.size() < n || s.p.size() < n || s.id.size() < n ||
+      s.type.size() < n)
+    throw std::runtime_error(fmt::format("write_vtp {}: snapshot arrays do not match {} particles", path, n));
+  // Order of the blocks in the appended section.
+  const std::vector<ArrayDesc> pd = {{"velocity", "Float64", 3, 24 * n}, {"density", "Float64", 1, 8 * n},
+                                     {"pressure", "Float64", 1, 8 * n},  {"type", "UInt8", 1, 1 * n},
+                                     {"id", "UInt32", 1, 4 * n},         {"speed", "Float64", 1, 8 * n}};
   AtomicFile f(path);
-  f.write(xml);
+  f.write(points_header(n, " Scalars=\"density\" Vectors=\"velocity\"", pd));
   write_block<double>(f, 3 * n, [&](size_t i) { return s.vel[i]; });
   write_block<double>(f, n, [&](size_t i) { return s.rho[i]; });
   write_block<double>(f, n, [&](size_t i) { return s.p[i]; });
@@ -129,47 +144,23 @@ void write_vtp(const std::string& path, const Snapshot& s) {
     const double* v = &s.vel[3 * i];
     return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   });
-  write_block<double>(f, 3 * n, [&](size_t i) { return s.pos[i]; });
-  write_block<int64_t>(f, n, [](size_t i) { return int64_t(i); });
-  write_block<int64_t>(f, n, [](size_t i) { return int64_t(i + 1); });
-  f.write("\n  </AppendedData>\n</VTKFile>\n");
+  write_points_tail(f, n, s.pos.data());
   f.commit();
 }
 
 void write_points_vtp(const std::string& path, const std::vector<double>& pos3, const std::vector<PointArray>& arrays) {
   const size_t n = pos3.size() / 3;
-  for (const auto& a : arrays)
+  std::vector<ArrayDesc> pd;
+  for (const auto& a : arrays) {
     if (a.values.size() != size_t(a.comps) * n)
       throw std::runtime_error(fmt::format("write_points_vtp {}: the array '{}' does not match {} points", path,
                                            a.name, n));
-  uint64_t off = 0;
-  std::string xml = "<?xml version=\"1.0\"?>\n";
-  auto tag = [&](const std::string& name, const char* type, int comps, uint64_t bytes) {
-    const std::string c = comps > 1 ? fmt::format(" NumberOfComponents=\"{}\"", comps) : "";
-    xml += fmt::format("        <DataArray type=\"{}\" Name=\"{}\"{} format=\"appended\" offset=\"{}\"/>\n", type,
-                       xml_escape(name), c, off);
-    off += 8 + bytes;
-  };
-  xml += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
-  xml += "  <PolyData>\n";
-  xml += fmt::format(
-      "    <Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
-      "NumberOfPolys=\"0\">\n", n);
-  xml += "      <PointData>\n";
-  for (const auto& a : arrays) tag(a.name, "Float64", a.comps, 8 * a.values.size());
-  xml += "      </PointData>\n      <Points>\n";
-  tag("Points", "Float64", 3, 24 * n);
-  xml += "      </Points>\n      <Verts>\n";
-  tag("connectivity", "Int64", 1, 8 * n);
-  tag("offsets", "Int64", 1, 8 * n);
-  xml += "      </Verts>\n    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _";
+    pd.push_back({xml_escape(a.name), "Float64", a.comps, 8 * a.values.size()});
+  }
   AtomicFile f(path);
-  f.write(xml);
+  f.write(points_header(n, "", pd));
   for (const auto& a : arrays) write_block<double>(f, a.values.size(), [&](size_t i) { return a.values[i]; });
-  write_block<double>(f, 3 * n, [&](size_t i) { return pos3[i]; });
-  write_block<int64_t>(f, n, [](size_t i) { return int64_t(i); });
-  write_block<int64_t>(f, n, [](size_t i) { return int64_t(i + 1); });
-  f.write("\n  </AppendedData>\n</VTKFile>\n");
+  write_points_tail(f, n, pos3.data());
   f.commit();
 }
 
