@@ -150,15 +150,21 @@ double lattice_sum_d(double dx, double h) {
   return s;
 }
 
+// fn.template operator()<Kernel>() for the kernel type of `kind`: a lattice sum of that kernel.
+template <class Fn>
+double with_kernel_type(KernelKind kind, Fn&& fn) {
+  switch (kind) {
+#define GRIDSPH_KERNEL_CASE(key, Type) \
+  case KernelKind::key: return fn.template operator()<Type>();
+    GRIDSPH_FOR_EACH_KERNEL(GRIDSPH_KERNEL_CASE)
+#undef GRIDSPH_KERNEL_CASE
+  }
+  return fn.template operator()<CubicSpline>();
+}
+
 template <int D>
 double lattice_sum_kind(KernelKind kernel, double dx, double h) {
-  switch (kernel) {
-#define GRIDSPH_LATTICE_SUM(key, Type) \
-  case KernelKind::key: return lattice_sum_d<D, Type>(dx, h);
-    GRIDSPH_FOR_EACH_KERNEL(GRIDSPH_LATTICE_SUM)
-#undef GRIDSPH_LATTICE_SUM
-  }
-  return lattice_sum_d<D, CubicSpline>(dx, h);
+  return with_kernel_type(kernel, [&]<template <int, class> class K>() { return lattice_sum_d<D, K>(dx, h); });
 }
 
 // Sum over the lattice's neighbours k != 0 of F(r_k) r_k^4 / (r_k^2 + eta^2), F = (dW/dr) / r, the
@@ -183,13 +189,7 @@ double lattice_moment_d(double dx, double h) {
 
 template <int D>
 double lattice_moment_kind(KernelKind kernel, double dx, double h) {
-  switch (kernel) {
-#define GRIDSPH_LATTICE_MOMENT(key, Type) \
-  case KernelKind::key: return lattice_moment_d<D, Type>(dx, h);
-    GRIDSPH_FOR_EACH_KERNEL(GRIDSPH_LATTICE_MOMENT)
-#undef GRIDSPH_LATTICE_MOMENT
-  }
-  return lattice_moment_d<D, CubicSpline>(dx, h);
+  return with_kernel_type(kernel, [&]<template <int, class> class K>() { return lattice_moment_d<D, K>(dx, h); });
 }
 
 }  // namespace
