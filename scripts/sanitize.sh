@@ -45,6 +45,6 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # emulated device's own tests (CudaEmu*), and the CPU backend's and the units' tests but the long
 # runs and the Python ones (they test the program's output, not memory safety). The nvcc compile
 # checks (CudaEmu*Nvcc) build nothing of ours with the sanitizers.
-long='MartinMoyce|HydrostaticTankStaysAtRest|DamBreakThroughWallImpact|SchemeStillWater|DynamicWallsLeak|DynamicWallsStill|PeriodicFlows|StillWaterInAPeriodicChannel'
+long='MartinMoyce|HydrostaticTankStaysAtRest|DamBreakThroughWallImpact|SchemeStillWater|DynamicWallsLeak|DynamicWallsStill|PeriodicFlows|StillWaterInAPeriodicChannel|MeasuresValidation'
 cd build-sanitize
 ctest --output-on-failure --timeout 600 -j "$(nproc)" -E "($long)|^py\.|Nvcc" "$@"

@@ -11,6 +11,7 @@
 #include "case/input_error.hpp"
 #include "commands.hpp"
 #include "parallel.hpp"
+#include "scripts_dir.hpp"
 #include "option_checks.hpp"
 #include "run/compare_run.hpp"
 #include "run/output_schedule.hpp"
@@ -51,33 +52,6 @@ void check_plot_time(const CaseConfig& cfg, double t) {
                t, best);
 }
 
-std::string shell_quote(const std::string& s) {
-  std::string r = "'";
-  for (char c : s) r += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return r + "'";
-}
-
-// scripts/plot_compare.py: $GRIDSPH_SCRIPTS_DIR, ./scripts, then next to the executable
-// (<exe>/../../scripts for a build folder inside the source tree, <exe dir>/../share/gridsph/scripts
-// for an installed program), then $GRIDSPH_SOURCE_DIR/scripts. Empty if none exists.
-std::string find_plot_script(std::vector<std::string>& tried) {
-  std::vector<fs::path> dirs;
-  if (const char* e = std::getenv("GRIDSPH_SCRIPTS_DIR")) dirs.emplace_back(e);
-  dirs.push_back(fs::current_path() / "scripts");
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    dirs.push_back(exe / ".." / ".." / "scripts");
-    dirs.push_back(exe.parent_path() / ".." / "share" / "gridsph" / "scripts");
-  }
-  if (const char* e = std::getenv("GRIDSPH_SOURCE_DIR")) dirs.push_back(fs::path(e) / "scripts");
-  for (const auto& d : dirs) {
-    const fs::path p = (d / "plot_compare.py").lexically_normal();
-    tried.push_back(p.string());
-    if (fs::is_regular_file(p, ec)) return p.string();
-  }
-  return {};
-}
 }  // namespace
 
 void add_compare_command(CLI::App& app) {
@@ -204,7 +178,7 @@ void add_compare_command(CLI::App& app) {
     const bool explicit_plots = plots_flag->count() > 0 && opt.plots;
 
     std::vector<std::string> tried;
-    const std::string script = find_plot_script(tried);
+    const std::string script = find_script("plot_compare.py", tried);
     if (script.empty()) {
       std::string where;
       for (const auto& t : tried) where += "\n  " + t;

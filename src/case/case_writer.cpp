@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "case/case_reader.hpp"
+#include "case/measure_reader.hpp"
 #include "case/scheme_keys.hpp"
 #include "case/toml_context.hpp"
 
@@ -62,6 +63,7 @@ std::string write_case_toml(const CaseConfig& c) {
                    num(g.a), num(g.front_min_neighbours), num(g.column_band), num(g.column_wall_x));
   for (const ProbeSpec& pr : g.probes)
     s += fmt::format("\n[[gauges.probe]]\nname = {}\nposition = {}\n", toml_quote(pr.name), vec(pr.position, D));
+  s += write_measures_toml(c);
   return s;
 }
 

@@ -11,6 +11,7 @@
 #include "core/constants.hpp"
 #include "core/integrate.hpp"
 #include "core/interaction.hpp"
+#include "core/measure_sums.hpp"
 #include "cpu/cell_sort.hpp"
 #include "core/policy_list.hpp"
 #include "cpu/half_stencil.hpp"
@@ -48,6 +49,35 @@ class CpuSolver final : public SolverBase<P, D> {
   }
 
   std::string backend() const override { return "cpu"; }
+
+  // The points in parallel (each one's sum in its fixed neighbour order), the gates' integer sums
+  // per thread, added in any order: the same result for any thread count.
+  void measure(const MeasureQuery& q, MeasureSums& out) override {
+    const auto f = hp_.fluid_view();
+    const int n_points = int(q.n_points());
+    out.points.assign(size_t(n_points) * kPointSums, 0.0);
+    out.gates.assign(q.gates.size() * kGateSums, 0);
+    const double mass = phys_.mass;
+    const CellBox<D> own = this->own_;
+    with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 4)
+      for (int k = 0; k < n_points; ++k)
+        point_sums<P, D>(f, fstart_.data(), g_, own, kern, mass, &q.points[size_t(3 * k)],
+                         &out.points[size_t(k) * kPointSums]);
+    });
+    if (q.gates.empty()) return;
+    const int n_gates = int(q.gates.size());
+#pragma omp parallel num_threads(threads_)
+    {
+      std::vector<int64_t> mine(out.gates.size(), 0);
+#pragma omp for schedule(static)
+      for (int i = 0; i < f.n; ++i)
+        gate_contributions<P, D>(f, i, g_, q.gates.data(), n_gates, mass,
+                                 [&](int slot, int64_t v) { mine[size_t(slot)] += v; });
+#pragma omp critical(gridsph_gate_sums)
+      for (size_t s = 0; s < mine.size(); ++s) out.gates[s] += mine[s];
+    }
+  }
 
  private:
   // Bins the fluid particles (the key pass of the sort; the lost ones into the last bin),

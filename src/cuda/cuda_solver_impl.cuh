@@ -36,6 +36,7 @@
 #include "cuda/event_clock.cuh"
 #include "cuda/halo_kernels.cuh"
 #include "cuda/launch.cuh"
+#include "cuda/measure_kernels.cuh"
 #include "cuda/scheme_kernels.cuh"
 #include "core/physics/kernel_list.hpp"
 #include "particles/particle_arrays.hpp"
@@ -133,6 +134,37 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   CudaSolver& operator=(const CudaSolver&) = delete;
 
   std::string backend() const override { return "cuda"; }
+
+  // The query's points and gates go to the device, only their sums come back.
+  void measure(const MeasureQuery& q, MeasureSums& out) override {
+    const int n_points = int(q.n_points()), n_gates = int(q.gates.size());
+    out.points.assign(size_t(n_points) * kPointSums, 0.0);
+    out.gates.assign(size_t(n_gates) * kGateSums, 0);
+    if (n_points > 0) {
+      if (m_points_.size() < q.points.size()) m_points_.resize(q.points.size());
+      if (m_point_sums_.size() < out.points.size()) m_point_sums_.resize(out.points.size());
+      upload(m_points_, q.points, stream);
+      with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+        launch("point_sums", point_sums_kernel<P, D, decltype(kern)>, blocks_for(n_points, kBlock), kBlock, stream,
+               fluid(), static_cast<const int32_t*>(fstart_.data()), g_, this->own_, kern, phys_.mass,
+               static_cast<const double*>(m_points_.data()), n_points, m_point_sums_.data());
+      });
+      GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(out.points.data(), m_point_sums_.data(), out.points.size() * sizeof(double),
+                                         cudaMemcpyDeviceToHost, stream));
+    }
+    if (n_gates > 0) {
+      if (m_gates_.size() < q.gates.size()) m_gates_.resize(q.gates.size());
+      if (m_gate_sums_.size() < out.gates.size()) m_gate_sums_.resize(out.gates.size());
+      upload(m_gates_, q.gates, stream);
+      GRIDSPH_CUDA_CHECK(cudaMemsetAsync(m_gate_sums_.data(), 0, out.gates.size() * sizeof(unsigned long long), stream));
+      if (n_ > 0)
+        launch("gate_sums", gate_sums_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(), g_,
+               static_cast<const FlowGate*>(m_gates_.data()), n_gates, phys_.mass, m_gate_sums_.data());
+      GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(out.gates.data(), m_gate_sums_.data(),
+                                         out.gates.size() * sizeof(unsigned long long), cudaMemcpyDeviceToHost, stream));
+    }
+    GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+  }
 
   // The live view's frames on the device (cuda/device_frames.cuh), made on first use. A process
   // of a decomposed run hands its frames over through the host.
@@ -759,6 +791,10 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   DeviceBuffer<Real> grad_[D];                 // Antuono's renormalised density gradient, per axis
   DeviceBuffer<Real> wall_drho_, wall_rho_n_;  // dynamic walls: drho/dt; the density at a symplectic step's start
   bool walls_ready_ = false;                   // dynamic walls: their first density has been set
+  // Measurements: the query's points and gates, and their sums (grown on demand, kept).
+  DeviceBuffer<double> m_points_, m_point_sums_;
+  DeviceBuffer<FlowGate> m_gates_;
+  DeviceBuffer<unsigned long long> m_gate_sums_;
   std::unique_ptr<CudaFrameSource<P, D>> frames_;  // last: it goes first
 };
 

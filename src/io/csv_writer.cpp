@@ -123,19 +123,24 @@ size_t CsvWriter::open_append(const std::string& path, const std::vector<std::st
   return n;
 }
 
-void CsvWriter::row(const std::vector<double>& values) {
+void CsvWriter::row(const std::vector<double>& values) { rows({values}); }
+
+void CsvWriter::rows(const std::vector<std::vector<double>>& block) {
   if (!f_) throw std::logic_error("CsvWriter::row on a closed writer");
-  if (values.size() != header_.size())
-    throw std::invalid_argument(
-        fmt::format("{}: row of {} values for {} columns", path_, values.size(), header_.size()));
-  std::string line;
-  for (size_t i = 0; i < values.size(); ++i) {
-    if (i) line += ',';
-    fmt::format_to(std::back_inserter(line), "{}", values[i]);  // shortest round-trip form
+  std::string text;
+  for (const auto& values : block) {
+    if (values.size() != header_.size())
+      throw std::invalid_argument(
+          fmt::format("{}: row of {} values for {} columns", path_, values.size(), header_.size()));
+    for (size_t i = 0; i < values.size(); ++i) {
+      if (i) text += ',';
+      fmt::format_to(std::back_inserter(text), "{}", values[i]);  // shortest round-trip form
+    }
+    text += '\n';
   }
-  line += '\n';
+  if (text.empty()) return;
   const long before = std::ftell(f_);
-  if (std::fputs(line.c_str(), f_) < 0 || std::fflush(f_) != 0) {
+  if (std::fputs(text.c_str(), f_) < 0 || std::fflush(f_) != 0) {
     const int err = errno;
     // No half row is left behind (disk full, file size limit): the file ends after the last
     // complete row, as before this call.

@@ -31,6 +31,8 @@ class CsvWriter {
 
   // One row; its length must equal the header's (else std::invalid_argument).
   void row(const std::vector<double>& values);
+  // Several rows written and flushed as one block (all or none of them reach the file).
+  void rows(const std::vector<std::vector<double>>& block);
 
   void close();
   bool is_open() const { return f_ != nullptr; }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/physics/scheme_kinds.hpp"
+#include "model/measure_spec.hpp"
 
 namespace gridsph {
 
@@ -110,6 +111,7 @@ struct CaseConfig {
   TimeSpec time;
   RunSpec run;
   GaugeSpec gauges;
+  MeasureSpecs measures;  // [[measure.*]]
 };
 
 }  // namespace gridsph

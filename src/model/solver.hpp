@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "model/measure_query.hpp"
 #include "model/snapshot.hpp"
 #include "model/solver_setup.hpp"
 
@@ -65,6 +66,10 @@ class Solver {
   // The same with this process's ghost fluid particles after them (Snapshot::n_ghost): what a
   // measurement needs to see every neighbour of its own particles in a decomposed run.
   virtual void snapshot_with_ghosts(Snapshot& out) const = 0;
+
+  // The sums of a measurement (model/measure_query.hpp) at the state after begin_step, from the
+  // backend's own arrays; out is resized to the query. Changes nothing of the run.
+  virtual void measure(const MeasureQuery& q, MeasureSums& out) = 0;
 
   // Exact state (every stored array in its own type and the current particle order), so that a
   // restored solver continues bit for bit.

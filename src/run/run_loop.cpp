@@ -27,6 +27,7 @@
 #include "run/output_folder.hpp"
 #include "run/output_schedule.hpp"
 #include "run/progress.hpp"
+#include "run/run_measures.hpp"
 #include "run/run_report.hpp"
 
 namespace fs = std::filesystem;
@@ -166,9 +167,9 @@ class DeviceFramesOffer {
 // decision to stop is taken together.
 class TimeLoop {
  public:
-  TimeLoop(const CaseConfig& cfg, const RunOptions& opt, Solver& solver, RunOutputs& out, LoopState& ls,
-           size_t n_fluid_initial, RunGroup& group)
-      : cfg_(cfg), opt_(opt), solver_(solver), out_(out), ls_(ls), sched_(cfg.time),
+  TimeLoop(const CaseConfig& cfg, const RunOptions& opt, Solver& solver, RunOutputs& out, RunMeasures& measures,
+           LoopState& ls, size_t n_fluid_initial, RunGroup& group)
+      : cfg_(cfg), opt_(opt), solver_(solver), out_(out), measures_(measures), ls_(ls), sched_(cfg.time),
         checkpoint_((fs::path(opt.out_dir) / "checkpoint.bin").string()), n_fluid_initial_(n_fluid_initial),
         group_(group) {}
 
@@ -205,6 +206,7 @@ class TimeLoop {
         // NNPS, density, EOS, kick (1/2), momentum, external forces: the state at t_n.
         const double dt_stable = solver_.begin_step(ls_.dt_prev);
         account_lost();
+        measures_.step(solver_, ls_.t, ls_.step);  // the state at t_n, as the outputs see it
         if (dt_first == 0) dt_first = dt_stable;
         bool output_now = false;
         if (output_due) {
@@ -241,6 +243,11 @@ class TimeLoop {
       // An output that cannot be written (disk full, quota, a vanished folder): what was written
       // before is complete (rows are flushed one by one, frames and checkpoints are atomic).
       fail(res, std::string("writing the output failed: ") + e.what());
+    }
+    try {
+      measures_.flush();
+    } catch (const std::exception& e) {
+      if (res.status != "failed") fail(res, std::string("writing the output failed: ") + e.what());
     }
     res.wall_loop_s = since(t_loop);
     progress.finish();
@@ -309,6 +316,7 @@ class TimeLoop {
 
   void output(bool frame, const std::string& frame_name, bool gauges) {
     const auto t0 = Clock::now();
+    measures_.flush();
     if (group_.size() > 1) solver_.snapshot_with_ghosts(snap_);  // the gauges' neighbours
     else solver_.snapshot(snap_);
     snap_.t = ls_.t;
@@ -323,6 +331,7 @@ class TimeLoop {
 
   void checkpoint() {
     const auto t0 = Clock::now();
+    measures_.flush();  // every row before the checkpoint is on disk with it
     write_checkpoint(checkpoint_, solver_, ls_, group_);
     out_.add_seconds(since(t0));
   }
@@ -351,6 +360,7 @@ class TimeLoop {
   const RunOptions& opt_;
   Solver& solver_;
   RunOutputs& out_;
+  RunMeasures& measures_;
   LoopState& ls_;
   const OutputSchedule sched_;
   const std::string checkpoint_;
@@ -395,17 +405,20 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt, RunGroup& group
   auto solver = make_solver(setup, cfg.run.backend, cfg.run.precision);
   solver->attach_exchange(group.exchange());
   RunOutputs out(dir, cfg, whole, group);
+  RunMeasures measures(dir, cfg, whole, group);
   LoopState ls;
   if (opt.resume) {
     ls = read_checkpoint((dir / "checkpoint.bin").string(), *solver);
     const OutputSchedule sched(cfg.time);
     out.continue_after(ls.next_out > 0 ? sched.time(ls.next_out - 1) : -1.0, ls.step);
+    measures.continue_after(ls.t, ls.dt_prev);
   } else {
     out.start_new();
+    measures.start_new();
   }
   const long long step0 = ls.step;
   g_interrupt = 0;
-  RunResult res = TimeLoop(cfg, opt, *solver, out, ls, whole.n_fluid(), group).run();
+  RunResult res = TimeLoop(cfg, opt, *solver, out, measures, ls, whole.n_fluid(), group).run();
   res.backend = solver->backend();
   res.precision = solver->precision();
   res.threads = setup.threads;
@@ -419,6 +432,7 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt, RunGroup& group
   facts.steps_this_run = ls.step - step0;
   facts.frames = ls.frames;
   facts.output_seconds = out.seconds();
+  facts.measure_seconds = measures.seconds();
   facts.resumed = opt.resume;
   facts.parallel = group.report();
   if (group.root()) {

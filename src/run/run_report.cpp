@@ -39,7 +39,7 @@ void write_run_json(const std::string& dir, const CaseConfig& cfg, const SolverS
                       {"density", pt.density},
                       {"forces", pt.forces},
                       {"integrate", pt.integrate},
-                      {"output", facts.output_seconds}};
+                      {"output", facts.output_seconds}, {"measure", facts.measure_seconds}};
   j["particle_steps_per_s"] = res.particle_steps_per_s;
   j["fluid_particle_steps_per_s"] =
       res.wall_loop_s > 0 ? double(facts.steps_this_run) * double(res.fluid) / res.wall_loop_s : 0;

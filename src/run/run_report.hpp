@@ -15,6 +15,7 @@ struct RunFacts {
   long long steps_this_run = 0;
   long long frames = 0;
   double output_seconds = 0;  // wall time spent writing frames and gauges
+  double measure_seconds = 0;  // wall time spent taking and writing the [[measure.*]] tables
   bool resumed = false;
   nlohmann::json parallel;  // RunGroup::report(): ranks, blocks, exchange statistics
 };

@@ -2,6 +2,7 @@
 // overrides; the round trip through write_case_toml; the shipped cases.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -293,6 +294,46 @@ TEST(CaseReader, FileErrors) {
   } catch (const InputError& e2) {
     EXPECT_NE(std::string(e2.what()).find("/nonexistent/x.toml"), std::string::npos);
   }
+}
+
+
+// [[measure.*]]: errors name the table, key and value; the resolved tables read back to the same text.
+TEST(CaseReader, MeasureTables) {
+  expect_error(kBase + "[[measure.point]]\nname = \"a b\"\nat = [[0.1, 0.1]]\n",
+               {"t.toml:16:", "measure.point[0].name", "\"a b\""});
+  expect_error(kBase + "[[measure.point]]\nname = \"p\"\nat = [[0.1, 9.0]]\n",
+               {"t.toml:17:", "measure.point[0].at", "outside [domain]"});
+  expect_error(kBase + "[[measure.point]]\nname = \"p\"\nat = [[0.1, 0.1, 0.1]]\n",
+               {"measure.point[0].at", "points of 2 numbers"});
+  expect_error(kBase + "[[measure.point]]\nname = \"p\"\nat = [[0.1, 0.1]]\nevery = 0.1\nevery_steps = 2\n",
+               {"measure.point[0].every_steps", "one rate"});
+  expect_error(kBase + "[[measure.point]]\nname = \"p\"\nat = [[0.1, 0.1]]\n[[measure.elevation]]\nname = \"p\"\nat = [[0.1]]\n",
+               {"measure.elevation[0].name", "another measure"});
+  expect_error(kBase + "[[measure.point]]\nname = \"p\"\nat = [[0.1, 0.1]]\nface = \"disc\"\n",
+               {"measure.point[0].face_size", "required"});
+  expect_error(kBase + "[[measure.elevation]]\nname = \"e\"\nat = [[0.1]]\nfrom = 1.0\nto = 0.5\n",
+               {"measure.elevation[0].to", "> from"});
+  expect_error(kBase + "[[measure.flow]]\nname = \"q\"\ncentre = [0.1, 0.1]\nnormal = [0, 0]\nsize = [0.2]\n",
+               {"measure.flow[0].normal", "zero vector"});
+  expect_error(kBase + "[[measure.flow]]\nname = \"q\"\ncentre = [0.1, 0.1]\nnormal = [1, 0]\n",
+               {"measure.flow[0].size", "required"});
+  expect_error(kBase + "[[measure.pont]]\nname = \"q\"\n", {"measure.pont", "did you mean 'measure.point'"});
+  const std::string text = kBase +
+                           "[[measure.point]]\nname = \"line\"\nfrom = [0.1, 0.0]\nto = [0.1, 0.3]\nn = 7\nevery_steps = 1\n"
+                           "[[measure.point]]\nname = \"sensor\"\nat = [[0.6, 0.1], [0.6, 0.2]]\nface = \"square\"\n"
+                           "face_size = 0.01\nface_normal = [-2, 0]\nevery = 0.001\n"
+                           "[[measure.elevation]]\nname = \"level\"\nat = [[0.2], [0.4]]\nthreshold = 0.4\n"
+                           "[[measure.flow]]\nname = \"q\"\ncentre = [0.3, 0.2]\nnormal = [1, 1]\nsize = [0.4]\n";
+  const CaseConfig a = read_case_string(text, "t.toml");
+  ASSERT_EQ(a.measures.points.size(), 2u);
+  EXPECT_EQ(a.measures.points[0].n, 7);
+  EXPECT_EQ(a.measures.points[0].every.steps, 1);
+  EXPECT_EQ(a.measures.points[1].face_normal[0], -1.0);
+  EXPECT_EQ(a.measures.elevations[0].every.seconds, a.time.output_interval);  // the default rate
+  EXPECT_EQ(a.measures.elevations[0].from, -0.5);  // the domain's vertical extent
+  EXPECT_NEAR(a.measures.flows[0].normal[1], std::sqrt(0.5), 1e-15);
+  const std::string once = write_case_toml(a);
+  EXPECT_EQ(write_case_toml(read_case_string(once, "case.toml")), once);
 }
 
 }  // namespace

@@ -24,6 +24,7 @@ Environment (set by ctest): GRIDSPH_BIN, MPIEXEC, GRIDSPH_EMULATED_BIN (optional
 linked with the emulated device). Prints 'N passed, M failed'.
 """
 import csv
+import filecmp
 import glob
 import json
 import os
@@ -413,6 +414,62 @@ def test_dynamic_walls_are_refused_under_mpirun():
                                                                                           r.stderr[-2000:])
     assert not os.path.exists(os.path.join(out, "run.json"))
 
+
+
+MEASURES = """
+[[measure.point]]
+name = "line"
+from = [0.0, 0.01]
+to = [0.2286, 0.01]
+n = 40
+every_steps = 1
+[[measure.point]]
+name = "sensor"
+at = [[0.2286, 0.0085]]
+face = "disc"
+face_size = 0.005
+face_normal = [-1.0, 0.0]
+every_steps = 3
+[[measure.elevation]]
+name = "level"
+at = [[0.02], [0.06], [0.1], [0.14], [0.2]]
+every = 0.002
+[[measure.flow]]
+name = "q"
+centre = [0.08, 0.05]
+normal = [1.0, 0.0]
+size = [0.1]
+every_steps = 1
+"""
+
+
+def test_measures_are_bit_identical_on_1_2_and_3_ranks():
+    """[[measure.*]] in a decomposed run: a point is summed by the process owning its cell (its
+    ghosts hold every neighbour), a gate's sums are integers: every file bit-identical on 1, 2 and
+    3 ranks, through the surge's crossing of the cuts, and on 2 ranks of the emulated device."""
+    case = os.path.join(TMP, "dam_break_measures.toml")
+    with open(os.path.join(SRC, "cases", "dam_break_2d.toml")) as f:
+        text = f.read()
+    with open(case, "w") as f:
+        f.write(text + MEASURES)
+    steps = ["--max-steps", "3000", "-p", "grid"]
+    ref = run_case(0, os.path.join(TMP, "meas_1"), [case] + steps)
+    names = sorted(os.listdir(os.path.join(ref, "measure")))
+    assert names == ["level.csv", "line.csv", "q.csv", "sensor.csv"], names
+    q = list(csv.reader(open(os.path.join(ref, "measure", "q.csv"))))
+    assert len(q) == 3001 and max(float(r[2]) for r in q[1:]) > 0, "the surge should pass the gate"
+    for ranks in (2, 3):
+        out = run_case(ranks, os.path.join(TMP, f"meas_{ranks}"), [case] + steps)
+        for n in names:
+            assert filecmp.cmp(os.path.join(ref, "measure", n), os.path.join(out, "measure", n), shallow=False), (ranks, n)
+        print(f"  measures on {ranks} ranks: bit-identical to one process")
+    if EMU and os.path.exists(EMU):
+        cuda = [case, "-b", "cuda", "--max-steps", "400"]
+        one = run_case(0, os.path.join(TMP, "meas_cuda1"), cuda, EMU)
+        two = run_case(2, os.path.join(TMP, "meas_cuda2"), cuda, EMU)
+        for n in names:
+            assert filecmp.cmp(os.path.join(one, "measure", n), os.path.join(two, "measure", n), shallow=False), n
+        print("  measures on 2 ranks of the emulated device: bit-identical to one")
 
 if __name__ == "__main__":
     names = [n for n in sorted(globals()) if n.startswith("test_")]

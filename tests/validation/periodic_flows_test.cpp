@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "measure/measures.hpp"
 #include "support/short_runs.hpp"
 
 using namespace gridsph;
@@ -169,12 +170,16 @@ TEST(PeriodicFlows, TaylorGreenVortexStartsAtTheAnalyticDecay) {
 // the slowest mode), the profile is the scheme's own steady one; its L2 error against the
 // analytic one at dx = H/10, H/20, H/40 (measured 2.1, 1.6, 0.97 % of u_max) is gated under 1 %
 // at H/40; its order (0.36, 0.74) is that of the wall's error, under the issue's 1.5.
+// The case's [[measure.flow]] through the cross-section reads the analytic profile's flow rate
+// g H^3 / (12 nu) within 1 % at the start (measured +0.50, +0.13, +0.03 %) and the particles' own
+// mean flow sum V u / L within 0.1 % at the end (measured 0.002 %); that steady flow is slower
+// than the analytic one by the walls' error (measured -2.6, -2.3, -1.4 %; gated under 2 % at H/40).
 struct Poiseuille {
   static constexpr double H = 0.01, nu = 1e-4, umax = 0.005, g = 8 * nu * umax / (H * H);
   static double u(double y) { return g / (2 * nu) * y * (H - y); }
 };
 
-SolverSetup poiseuille_channel(int n, double h_factor) {
+CaseConfig poiseuille_case(int n, double h_factor) {
   const double H = Poiseuille::H, L = 1.6 * H, dx = H / n, w = std::ceil(2 * h_factor) * dx;
   std::ostringstream t;
   t.precision(17);
@@ -183,8 +188,14 @@ SolverSetup poiseuille_channel(int n, double h_factor) {
     << "\n[[fluid]]\nmin = [0, 0]\nmax = [" << L << ", " << H << "]\n[[wall]]\nmin = [0, " << -w << "]\nmax = [" << L << ", 0]\n[[wall]]\nmin = [0, " << H
     << "]\nmax = [" << L << ", " << H + w << "]\n[physics]\ngravity = [" << Poiseuille::g << ", 0]\nc0 = 0.1\n"
     << "[time]\nt_end = 1\n[scheme]\npreset = \"modern\"\nwalls = \"mdbc\"\nwall_slip = \"no_slip\"\n"
-    << "viscosity = \"laminar\"\nnu = " << Poiseuille::nu << "\n";
-  SolverSetup s = build_setup(read_case_string(t.str(), "<poiseuille>"));
+    << "viscosity = \"laminar\"\nnu = " << Poiseuille::nu << "\n"
+    // the flow through the channel's cross-section at mid-length, as a case file asks for it
+    << "[[measure.flow]]\nname = \"Q\"\ncentre = [" << L / 2 << ", " << H / 2 << "]\nnormal = [1, 0]\nsize = [" << H << "]\n";
+  return read_case_string(t.str(), "<poiseuille>");
+}
+
+SolverSetup poiseuille_channel(int n, double h_factor) {
+  SolverSetup s = build_setup(poiseuille_case(n, h_factor));
   s.fluid_vel.assign(s.fluid_pos.size(), 0.0);
   s.fluid_rho.assign(s.n_fluid(), kRho0);
   for (size_t i = 0; i < s.n_fluid(); ++i) s.fluid_vel[2 * i] = Poiseuille::u(s.fluid_pos[2 * i + 1]);
@@ -193,7 +204,7 @@ SolverSetup poiseuille_channel(int n, double h_factor) {
 
 TEST(PeriodicFlows, PoiseuilleFlowBetweenNoSlipWalls) {
   const double t_end = 3 * Poiseuille::H * Poiseuille::H / (kPi * kPi * Poiseuille::nu);
-  std::vector<double> err;
+  std::vector<double> err, flow_err, start_err, gate_err;
   for (int n : {10, 20, 40}) {
     auto solver = make_solver(poiseuille_channel(n, 1.3), "cpu", "grid");
     const Snapshot snap = run_until(*solver, t_end);
@@ -204,12 +215,43 @@ TEST(PeriodicFlows, PoiseuilleFlowBetweenNoSlipWalls) {
       vmax = std::max(vmax, std::abs(snap.vel[3 * k + 1]));
     }
     err.push_back(std::sqrt(e2 / double(snap.n_fluid)) / Poiseuille::umax);
+    // [[measure.flow]]: on the analytic profile at the start, against the analytic flow rate
+    // g H^3 / (12 nu) (per unit depth); at the end, against the particles' own mean flow
+    // sum_j V_j u_j / L (the gate's smooth slab counts each column of particles once).
+    const CaseConfig cfg = poiseuille_case(n, 1.3);
+    const SolverSetup setup = build_setup(cfg);
+    const std::vector<CompiledMeasure> ms = compile_measures(cfg, setup);
+    const MeasureBatch b = batch_of(ms, {0});
+    auto flow_of = [&](Solver& s) {
+      MeasureSums sums;
+      s.measure(b.query, sums);
+      return ms[0].values(sums.points.data(), sums.gates.data())[0];
+    };
+    const double q_exact = Poiseuille::g * std::pow(Poiseuille::H, 3) / (12 * Poiseuille::nu);
+    auto fresh = make_solver(poiseuille_channel(n, 1.3), "cpu", "grid");
+    fresh->begin_step(0);
+    start_err.push_back(flow_of(*fresh) / q_exact - 1);
+    const double q = flow_of(*solver);
+    double q_mean = 0;
+    const double L = 1.6 * Poiseuille::H;
+    for (size_t k = 0; k < snap.n_fluid; ++k) q_mean += setup.physics.mass / snap.rho[k] * snap.vel[3 * k] / L;
+    gate_err.push_back(q / q_mean - 1);
+    flow_err.push_back(q / q_exact - 1);
+    std::printf("Poiseuille, dx = H/%d: [[measure.flow]] on the analytic profile %+.3f %% of g H^3 / (12 nu); "
+                "at the end %+.4f %% of the particles' mean flow\n",
+                n, 100 * start_err.back(), 100 * gate_err.back());
+    std::printf("Poiseuille, dx = H/%d: steady flow rate %.6g m^2/s, %+.3f %% of g H^3 / (12 nu)\n", n, q, 100 * flow_err.back());
     std::printf("Poiseuille, mdbc no slip, dx = H/%d: velocity L2 error %.3g u_max, max |v_y| %.3g u_max at t = %.3g s\n",
                 n, err.back(), vmax / Poiseuille::umax, t_end);
   }
   const double order = std::log2(err[1] / err[2]);
   std::printf("Poiseuille L2 order: %.2f (H/10 -> H/20), %.2f (H/20 -> H/40)\n", std::log2(err[0] / err[1]), order);
   EXPECT_LT(err[2], 0.01) << "the L2 error at dx = H/40";
+  // the measure (measured +0.05 % and 0.002 % at H/40); the flow itself is slower than the
+  // analytic one by the walls' first-order error (measured -2.6, -2.3, -1.4 %)
+  EXPECT_LT(std::abs(start_err[2]), 0.01) << "[[measure.flow]] on the analytic profile at dx = H/40";
+  for (double e : gate_err) EXPECT_LT(std::abs(e), 1e-3) << "[[measure.flow]] against the particles' mean flow";
+  EXPECT_LT(std::abs(flow_err[2]), 0.02) << "the steady flow rate at dx = H/40";
   // measured 0.36 and 0.74: the wall's error is first order (the issue asks 1.5: not met yet)
   EXPECT_GE(order, 0.5) << "the error does not fall with dx as it did";
 }

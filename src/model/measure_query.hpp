@@ -1,0 +1,54 @@
+#pragma once
+// What the run loop asks a solver to measure at one step, and what the solver answers: the raw
+// sums of the fluid around sample points and through flow gates, taken on the solver's own
+// backend from its own particle arrays (no snapshot crosses to the host). measure/measures.hpp
+// turns the sums into the values of the case's [[measure.*]] tables.
+//
+// Both answers add up exactly over the processes of a decomposed run, so that a measure is
+// bit-identical for any rank count:
+//  - a point is summed by the one process that owns its cell, over its own fluid particles and
+//    its ghosts (which hold every neighbour); every other process answers exact zeros;
+//  - a gate's sums are over owned fluid particles, each contribution rounded to a whole number
+//    of quanta, so they are integers and their sum does not depend on its order.
+#include <cstdint>
+#include <vector>
+
+namespace gridsph {
+
+// A flat piece of the flow's cross-section, with the slab of fluid around it that is counted: a
+// fluid particle j whose projection on the plane lies inside the piece contributes
+// V_j (v_j . normal) w_j to the volume flow (m^3/s; m^2/s in 2D) and m (v_j . normal) w_j to the
+// mass flow (kg/s; kg/(m s) in 2D), w_j a smooth weight of its distance from the plane that is 0
+// beyond half_thickness and integrates to 1 across the slab (core/measure_sums.hpp).
+struct FlowGate {
+  double centre[3] = {0, 0, 0};  // absolute [m]
+  double normal[3] = {0, 0, 0};  // unit
+  double u[3] = {0, 0, 0};       // unit, in the plane (2D: the one tangent)
+  double w[3] = {0, 0, 0};       // unit, in the plane, normal to u (3D only)
+  double half_u = 0;             // rectangle: half extents along u and w [m]
+  double half_w = 0;
+  double radius = 0;             // > 0: a disc of this radius instead of the rectangle [m]
+  double half_thickness = 0;     // [m]
+  double volume_quantum = 0;     // one unit of the integer volume sum [m^3/s]
+  double mass_quantum = 0;       // one unit of the integer mass sum [kg/s]
+};
+
+struct MeasureQuery {
+  std::vector<double> points;  // 3 per point, absolute [m]
+  std::vector<FlowGate> gates;
+  size_t n_points() const { return points.size() / 3; }
+};
+
+// Per point, kPointSums values: sum_j V_j W_ij (the kernel sum, the Shepard denominator), then
+// sum_j V_j W_ij p_j, sum_j V_j W_ij rho_j, and sum_j V_j W_ij v_j (3 components, unused ones 0),
+// over fluid particles j within the kernel's support, V_j = m / rho_j, W the run's kernel.
+constexpr int kPointSums = 6;
+// Per gate, 2 integers: the volume flow and the mass flow in quanta.
+constexpr int kGateSums = 2;
+
+struct MeasureSums {
+  std::vector<double> points;  // kPointSums per point
+  std::vector<int64_t> gates;  // kGateSums per gate
+};
+
+}  // namespace gridsph
