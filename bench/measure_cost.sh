@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The cost of measuring every step: the default dam break scaled to about N particles, run for a
-# number of steps without measures and with 10 points, 2 elevation gauges and 1 flow gate every
-# step ([[measure.*]]), on the CPU and on the CUDA backend (the emulated device in a build without
+# number of steps without measures and with 10 points, 2 elevation gauges, 1 flow gate and the
+# force on the far wall every step ([[measure.*]]), on the CPU and on the CUDA backend (the emulated device in a build without
 # a GPU, GRIDSPH_EMULATED_BIN). Prints the loop's seconds per step of both runs and the measures'
 # share of the step (run.json's wall_time_s.measure over the loop). The order of the two runs
 # alternates over REPEAT pairs and the medians are reported.
@@ -43,6 +43,12 @@ name = "gate"
 centre = [0.1, 0.05]
 normal = [1.0, 0.0]
 size = [0.1]
+every_steps = 1
+
+[[measure.force]]
+name = "far_wall"
+min = [0.2286, -0.02]
+max = [0.25, 0.3]
 every_steps = 1
 TOML
 } > "$tmp/measured.toml"

@@ -9,6 +9,7 @@
 #include "case/particle_builder.hpp"
 #include "io/vtk_writer.hpp"
 #include "commands.hpp"
+#include "measure/measures.hpp"
 #include "parallel.hpp"
 #include "option_checks.hpp"
 #include "mpi/decomposition_plan.hpp"
@@ -123,6 +124,14 @@ void add_check_command(CLI::App& app) {
                cfg.time.courant, s.steps_estimate, cfg.time.t_end);
     fmt::print("memory      about {:.1f} MiB\n", s.memory_bytes / (1024.0 * 1024.0));
     fmt::print("output      every {} s, a frame every {} outputs\n", cfg.time.output_interval, cfg.time.frame_every);
+    const std::vector<CompiledMeasure> measures = compile_measures(cfg, setup);  // a force's empty box: exit 2
+    for (const CompiledMeasure& m : measures) {
+      const char* kind[] = {"point", "elevation", "flow", "force"};
+      const std::string rate = m.common.every.steps > 0 ? fmt::format("every {} steps", m.common.every.steps)
+                                                        : fmt::format("every {} s", m.common.every.seconds);
+      fmt::print("measure     {} ({}, {}): measure/{}.csv, {} columns\n", m.common.name, kind[m.kind], rate,
+                 m.common.name, m.columns.size());
+    }
     if (*ranks) print_decomposition(setup, int(**ranks));
     if (!normals->empty()) write_normals(*normals, setup);
   });

@@ -191,6 +191,17 @@ void read_flow(const TomlContext& ctx, const View& v, CaseConfig& c, std::set<st
   c.measures.flows.push_back(m);
 }
 
+void read_force(const TomlContext& ctx, const View& v, CaseConfig& c, std::set<std::string>& names) {
+  ForceMeasure m;
+  read_common(ctx, v, c, names, m);
+  m.min = v.vec_req("min", c.dim);
+  m.max = v.vec_req("max", c.dim);
+  for (int d = 0; d < c.dim; ++d) v.check(m.max[size_t(d)] > m.min[size_t(d)], "max", "must be > min on every axis");
+  for (int d = 0; d < c.dim; ++d) m.about[size_t(d)] = 0.5 * (m.min[size_t(d)] + m.max[size_t(d)]);
+  m.about = v.vec("about", c.dim, m.about);
+  c.measures.forces.push_back(m);
+}
+
 std::string every_toml(const MeasureEvery& e) {
   return e.steps > 0 ? fmt::format("every_steps = {}\n", e.steps) : fmt::format("every = {}\n", e.seconds);
 }
@@ -214,6 +225,7 @@ void read_measures(const TomlContext& ctx, const toml::table& root, CaseConfig& 
   for (View& v : sections(ctx, *mt, "point", "measure.")) read_point(ctx, v, c, names);
   for (View& v : sections(ctx, *mt, "elevation", "measure.")) read_elevation(ctx, v, c, names);
   for (View& v : sections(ctx, *mt, "flow", "measure.")) read_flow(ctx, v, c, names);
+  for (View& v : sections(ctx, *mt, "force", "measure.")) read_force(ctx, v, c, names);
 }
 
 std::string write_measures_toml(const CaseConfig& c) {
@@ -236,6 +248,9 @@ std::string write_measures_toml(const CaseConfig& c) {
     else s += fmt::format("size = [{}]\n", fmt::join(m.size, ", "));
     s += fmt::format("thickness = {}\n", m.thickness);
   }
+  for (const ForceMeasure& m : c.measures.forces)
+    s += "\n[[measure.force]]\n" + common_toml(m) +
+         fmt::format("min = {}\nmax = {}\nabout = {}\n", point_text(m.min, D), point_text(m.max, D), point_text(m.about, D));
   return s;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The [[measure.point]], [[measure.elevation]] and [[measure.flow]] tables of a case file into
+// The [[measure.point]], [[measure.elevation]], [[measure.flow]] and [[measure.force]] tables of a case file into
 // CaseConfig::measures, validated against the case's dimension and domain (every error names the
 // file, key and value), and back to TOML for the run's case.toml.
 #include <string>

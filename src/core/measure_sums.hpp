@@ -63,24 +63,71 @@ GRIDSPH_HD double gate_weight(const FlowGate& gate, const Vec<D, double>& y) {
   return q < 1 ? c * (1 - 1.5 * q * q + 0.75 * q * q * q) : c * 0.25 * (2 - q) * (2 - q) * (2 - q);
 }
 
-// Adds fluid particle i's contributions to the gates' integer sums (kGateSums per gate); a
-// ghost adds nothing (its owner counts it). add(slot, value) does the adding (an atomic add on
-// the device).
+// The cells whose particles can lie on a gate (its bounding box), clamped to the grid held here;
+// false when none is held.
+template <int D>
+GRIDSPH_HD bool gate_cells(const FlowGate& gate, const GridFrame<D>& g, Vec<D, int32_t>& lo, Vec<D, int32_t>& hi) {
+  for (int d = 0; d < D; ++d) {
+    const double ext = gate.half_thickness * fabs(gate.normal[d]) +
+                       (gate.radius > 0 ? gate.radius : gate.half_u * fabs(gate.u[d]) + gate.half_w * fabs(gate.w[d]));
+    const double l = floor((gate.centre[d] - ext - g.origin[d]) * g.inv_cell_size);
+    const double h = floor((gate.centre[d] + ext - g.origin[d]) * g.inv_cell_size);
+    lo[d] = int32_t(gmax(l, double(g.first(d))));
+    hi[d] = int32_t(gmin(h, double(g.last(d))));
+    if (lo[d] > hi[d]) return false;
+  }
+  return true;
+}
+
+// Adds fluid particle i's contribution to gate k's integer sums (slots kGateSums k, +1); a ghost
+// adds nothing (its owner counts it). add(slot, value) does the adding (an atomic add on the
+// device).
 GRIDSPH_HD_CALLS_FUNCTOR
 template <class P, int D, class Add>
-GRIDSPH_HD void gate_contributions(const FluidView<P, D>& f, int i, const GridFrame<D>& g, const FlowGate* gates,
-                                   int n_gates, double mass, Add&& add) {
+GRIDSPH_HD void gate_contribution(const FluidView<P, D>& f, int i, const GridFrame<D>& g, const FlowGate& gate, int k,
+                                  double mass, Add&& add) {
   if (f.ghost[i]) return;
   const Vec<D, double> y = P::to_double(P::template load<D>(f.x, f.cell, i), g);
-  for (int k = 0; k < n_gates; ++k) {
-    const FlowGate& gate = gates[k];
-    const double w = gate_weight<D>(gate, y);
-    if (w == 0) continue;
-    double vn = 0;
-    for (int d = 0; d < D; ++d) vn += double(f.v[d][i]) * gate.normal[d];
-    add(kGateSums * k, int64_t(llround(mass / double(f.rho[i]) * vn * w / gate.volume_quantum)));
-    add(kGateSums * k + 1, int64_t(llround(mass * vn * w / gate.mass_quantum)));
+  const double w = gate_weight<D>(gate, y);
+  if (w == 0) return;
+  double vn = 0;
+  for (int d = 0; d < D; ++d) vn += double(f.v[d][i]) * gate.normal[d];
+  add(kGateSums * k, int64_t(llround(mass / double(f.rho[i]) * vn * w / gate.volume_quantum)));
+  add(kGateSums * k + 1, int64_t(llround(mass * vn * w / gate.mass_quantum)));
+}
+
+// body(i) for every particle of the cells lo .. hi (inclusive, held here), row by row of x.
+GRIDSPH_HD_CALLS_FUNCTOR
+template <int D, class Body>
+GRIDSPH_HD void for_each_in_cells(const GridFrame<D>& g, const int32_t* start, const Vec<D, int32_t>& lo,
+                                  const Vec<D, int32_t>& hi, int64_t row, Body&& body) {
+  Vec<D, int32_t> c = lo;
+  int64_t r = row;
+  for (int d = 1; d < D; ++d) {
+    const int64_t n = hi[d] - lo[d] + 1;
+    c[d] = lo[d] + int32_t(r % n);
+    r /= n;
   }
+  c[0] = lo[0];
+  const int32_t b = start[g.linear(c)];
+  c[0] = hi[0];
+  const int32_t e = start[g.linear(c) + 1];
+  for (int i = b; i < e; ++i) body(i);
+}
+
+template <int D>
+GRIDSPH_HD bool in_cells(const Vec<D, int32_t>& c, const Vec<D, int32_t>& lo, const Vec<D, int32_t>& hi) {
+  for (int d = 0; d < D; ++d)
+    if (c[d] < lo[d] || c[d] > hi[d]) return false;
+  return true;
+}
+
+// The rows of x in the cells lo .. hi (for for_each_in_cells).
+template <int D>
+GRIDSPH_HD int64_t rows_in_cells(const Vec<D, int32_t>& lo, const Vec<D, int32_t>& hi) {
+  int64_t n = 1;
+  for (int d = 1; d < D; ++d) n *= hi[d] - lo[d] + 1;
+  return n;
 }
 
 }  // namespace gridsph

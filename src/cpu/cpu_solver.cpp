@@ -12,6 +12,7 @@
 #include "core/integrate.hpp"
 #include "core/interaction.hpp"
 #include "core/measure_sums.hpp"
+#include "core/wall_force_sums.hpp"
 #include "cpu/cell_sort.hpp"
 #include "core/policy_list.hpp"
 #include "cpu/half_stencil.hpp"
@@ -50,8 +51,8 @@ class CpuSolver final : public SolverBase<P, D> {
 
   std::string backend() const override { return "cpu"; }
 
-  // The points in parallel (each one's sum in its fixed neighbour order), the gates' integer sums
-  // per thread, added in any order: the same result for any thread count.
+  // The points in parallel (each one's sum in its fixed neighbour order), the gates' and wall
+  // parts' integer sums per thread, added in any order: the same result for any thread count.
   void measure(const MeasureQuery& q, MeasureSums& out) override {
     const auto f = hp_.fluid_view();
     const int n_points = int(q.n_points());
@@ -65,18 +66,40 @@ class CpuSolver final : public SolverBase<P, D> {
         point_sums<P, D>(f, fstart_.data(), g_, own, kern, mass, &q.points[size_t(3 * k)],
                          &out.points[size_t(k) * kPointSums]);
     });
-    if (q.gates.empty()) return;
-    const int n_gates = int(q.gates.size());
-#pragma omp parallel num_threads(threads_)
-    {
-      std::vector<int64_t> mine(out.gates.size(), 0);
-#pragma omp for schedule(static)
-      for (int i = 0; i < f.n; ++i)
-        gate_contributions<P, D>(f, i, g_, q.gates.data(), n_gates, mass,
-                                 [&](int slot, int64_t v) { mine[size_t(slot)] += v; });
-#pragma omp critical(gridsph_gate_sums)
-      for (size_t s = 0; s < mine.size(); ++s) out.gates[s] += mine[s];
+    out.parts.assign(q.parts.size() * kPartSums, 0);
+    const int32_t* const fs = fstart_.data();
+    // The gates and the wall parts visit only the particles of the cells around them, row by row
+    // of their cell box; the integer sums make the rows' order irrelevant.
+    for (size_t k = 0; k < q.gates.size(); ++k) {
+      Vec<D, int32_t> lo, hi;
+      if (!gate_cells<D>(q.gates[k], g_, lo, hi)) continue;
+      const int64_t rows = rows_in_cells<D>(lo, hi);
+      int64_t vol = 0, mass_flow = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : vol, mass_flow)
+      for (int64_t r = 0; r < rows; ++r)
+        for_each_in_cells<D>(g_, fs, lo, hi, r, [&](int i) {
+          gate_contribution<P, D>(f, i, g_, q.gates[k], 0, mass, [&](int slot, int64_t v) { (slot ? mass_flow : vol) += v; });
+        });
+      out.gates[kGateSums * k] = vol, out.gates[kGateSums * k + 1] = mass_flow;
     }
+    if (q.parts.empty()) return;
+    const auto b = hp_.boundary_view();
+    const int32_t* const bs = bstart_.data();
+    with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+      for (size_t k = 0; k < q.parts.size(); ++k) {
+        Vec<D, int32_t> lo, hi;
+        if (!part_cells<D>(q.parts[k], g_, lo, hi)) continue;
+        const int64_t rows = rows_in_cells<D>(lo, hi);
+        int64_t sum[kPartSums] = {};
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : sum[:kPartSums])
+        for (int64_t r = 0; r < rows; ++r)
+          for_each_in_cells<D>(g_, fs, lo, hi, r, [&](int i) {
+            wall_force_contribution<P, D>(i, f, b, bs, g_, kern, k_, st_, paper_ ? 1 : 0, q.parts[k], 0, mass,
+                                          [&](int slot, int64_t v) { sum[slot] += v; });
+          });
+        for (int j = 0; j < kPartSums; ++j) out.parts[kPartSums * k + size_t(j)] = sum[j];
+      }
+    });
   }
 
  private:

@@ -135,7 +135,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
 
   std::string backend() const override { return "cuda"; }
 
-  // The query's points and gates go to the device, only their sums come back.
+  // The query's points, gates and wall parts go to the device, only their sums come back.
   void measure(const MeasureQuery& q, MeasureSums& out) override {
     const int n_points = int(q.n_points()), n_gates = int(q.gates.size());
     out.points.assign(size_t(n_points) * kPointSums, 0.0);
@@ -162,6 +162,23 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
                static_cast<const FlowGate*>(m_gates_.data()), n_gates, phys_.mass, m_gate_sums_.data());
       GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(out.gates.data(), m_gate_sums_.data(),
                                          out.gates.size() * sizeof(unsigned long long), cudaMemcpyDeviceToHost, stream));
+    }
+    const int n_parts = int(q.parts.size());
+    out.parts.assign(size_t(n_parts) * kPartSums, 0);
+    if (n_parts > 0) {
+      if (m_parts_.size() < q.parts.size()) m_parts_.resize(q.parts.size());
+      if (m_part_sums_.size() < out.parts.size()) m_part_sums_.resize(out.parts.size());
+      upload(m_parts_, q.parts, stream);
+      GRIDSPH_CUDA_CHECK(cudaMemsetAsync(m_part_sums_.data(), 0, out.parts.size() * sizeof(unsigned long long), stream));
+      if (n_ > 0 && b_.view().n > 0)
+        with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+          launch("part_sums", part_sums_kernel<P, D, decltype(kern)>, blocks_for(n_, kBlockPair), kBlockPair, stream,
+                 fluid(), b_.view(), static_cast<const int32_t*>(bstart_dev_.data()), g_, kern, k_, st_,
+                 paper_ ? 1 : 0, static_cast<const ForcePart*>(m_parts_.data()), n_parts, phys_.mass,
+                 m_part_sums_.data());
+        });
+      GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(out.parts.data(), m_part_sums_.data(),
+                                         out.parts.size() * sizeof(unsigned long long), cudaMemcpyDeviceToHost, stream));
     }
     GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
   }
@@ -794,7 +811,8 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   // Measurements: the query's points and gates, and their sums (grown on demand, kept).
   DeviceBuffer<double> m_points_, m_point_sums_;
   DeviceBuffer<FlowGate> m_gates_;
-  DeviceBuffer<unsigned long long> m_gate_sums_;
+  DeviceBuffer<ForcePart> m_parts_;
+  DeviceBuffer<unsigned long long> m_gate_sums_, m_part_sums_;
   std::unique_ptr<CudaFrameSource<P, D>> frames_;  // last: it goes first
 };
 

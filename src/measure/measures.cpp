@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "case/input_error.hpp"
 #include "core/physics/kernel_list.hpp"
 
 namespace gridsph {
@@ -170,6 +171,43 @@ int highest_wet(const double* sums, double threshold, int samples) {
   return -1;
 }
 
+CompiledMeasure compile_force(const ForceMeasure& m, const CaseConfig& c, const SolverSetup& setup, size_t index) {
+  CompiledMeasure cm;
+  cm.kind = CompiledMeasure::force;
+  cm.common = m;
+  cm.dim = c.dim;
+  cm.targets = 1;
+  cm.samples = 0;
+  cm.columns = {"t", "step", "Fx", "Fy"};
+  if (c.dim == 3) cm.columns.insert(cm.columns.end(), {"Fz", "Mx", "My", "Mz"});
+  else cm.columns.push_back("Mz");
+  ForcePart part;
+  for (int d = 0; d < c.dim; ++d) {
+    part.lo[d] = m.min[size_t(d)] + c.origin[size_t(d)];
+    part.hi[d] = m.max[size_t(d)] + c.origin[size_t(d)];
+    part.about[d] = m.about[size_t(d)] + c.origin[size_t(d)];
+  }
+  const PhysicsParams& ph = setup.physics;
+  const double c0 = ph.c0 > 0 ? ph.c0 : 1.0;
+  part.force_quantum = kGateQuantum * ph.mass * c0 * c0 / ph.h;
+  part.moment_quantum = part.force_quantum * ph.h;
+  size_t inside = 0;
+  const size_t nb = setup.n_boundary();
+  for (size_t j = 0; j < nb; ++j) {
+    bool in = true;
+    for (int d = 0; d < c.dim; ++d) {
+      const double y = setup.boundary_pos[j * size_t(c.dim) + size_t(d)];
+      in = in && y >= part.lo[d] && y <= part.hi[d];
+    }
+    inside += in;
+  }
+  if (inside == 0)
+    throw InputError(c.source, 0, fmt::format("measure.force[{}].min", index), "",
+                     "the box min .. max holds no boundary particle (a wall face, a [[wall]] or the [tank]'s layers)");
+  cm.parts.push_back(part);
+  return cm;
+}
+
 }  // namespace
 
 std::vector<double> CompiledMeasure::fine_points(const double* ps) const {
@@ -189,8 +227,18 @@ std::vector<double> CompiledMeasure::fine_points(const double* ps) const {
   return pts;
 }
 
-std::vector<double> CompiledMeasure::values(const double* ps, const int64_t* gs, const double* fine_sums) const {
+std::vector<double> CompiledMeasure::values(const double* ps, const int64_t* gs, const int64_t* fs,
+                                            const double* fine_sums) const {
   std::vector<double> out;
+  if (kind == force) {
+    const ForcePart& p = parts[0];
+    for (int d = 0; d < dim; ++d) out.push_back(double(fs[d]) * p.force_quantum);
+    if (dim == 3)
+      for (int d = 0; d < 3; ++d) out.push_back(double(fs[3 + d]) * p.moment_quantum);
+    else
+      out.push_back(double(fs[5]) * p.moment_quantum);
+    return out;
+  }
   if (kind == flow) {
     for (size_t k = 0; k < gates.size(); ++k) {
       out.push_back(double(gs[kGateSums * k]) * gates[k].volume_quantum);
@@ -244,6 +292,7 @@ std::vector<CompiledMeasure> compile_measures(const CaseConfig& cfg, const Solve
   for (const auto& m : cfg.measures.points) out.push_back(compile_point(m, cfg));
   for (const auto& m : cfg.measures.elevations) out.push_back(compile_elevation(m, cfg));
   for (const auto& m : cfg.measures.flows) out.push_back(compile_flow(m, cfg, setup));
+  for (size_t k = 0; k < cfg.measures.forces.size(); ++k) out.push_back(compile_force(cfg.measures.forces[k], cfg, setup, k));
   return out;
 }
 
@@ -253,8 +302,10 @@ MeasureBatch batch_of(const std::vector<CompiledMeasure>& ms, const std::vector<
     const CompiledMeasure& m = ms[k];
     b.point_at.push_back(b.query.n_points());
     b.gate_at.push_back(b.query.gates.size());
+    b.part_at.push_back(b.query.parts.size());
     b.query.points.insert(b.query.points.end(), m.points.begin(), m.points.end());
     b.query.gates.insert(b.query.gates.end(), m.gates.begin(), m.gates.end());
+    b.query.parts.insert(b.query.parts.end(), m.parts.begin(), m.parts.end());
   }
   return b;
 }

@@ -23,6 +23,12 @@
 //              on the gate, w_j the 1D cubic spline of their distance from it whose support is
 //              the slab's `thickness` (integral 1 across it); rounded per particle to 2^-36 of
 //              V0 c0 / thickness, so that they add up exactly in any order.
+//   force      t, step, Fx, Fy (, Fz) [N; N/m in 2D], then Mz (3D: Mx, My, Mz) [N m; N m/m in 2D]:
+//              the force of the fluid on the boundary particles in the box, minus m times the
+//              acceleration each fluid particle gets from its pairs with them (the run's wall
+//              model: the repulsive walls' pressure mirror and repulsion, or dbc/mdbc's pressure
+//              and viscosity), and its moment about `about`; per pair rounded to 2^-36 of
+//              m c0^2 / h (and that times h), summed exactly in any order.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,12 +40,13 @@
 namespace gridsph {
 
 struct CompiledMeasure {
-  enum Kind { point, elevation, flow };
+  enum Kind { point, elevation, flow, force };
   Kind kind = point;
   MeasureCommon common;
   std::vector<std::string> columns;  // t, step, values
   std::vector<double> points;        // sample points, 3 per point, absolute
   std::vector<FlowGate> gates;
+  std::vector<ForcePart> parts;
   int targets = 0;                   // points or lines (flow: 1)
   int samples = 1;                   // sample points per target
   double threshold = 0;              // dry_threshold or the elevation's threshold
@@ -54,17 +61,18 @@ struct CompiledMeasure {
   std::vector<double> fine_points(const double* point_sums) const;
   // The row's values after t and step, from this measure's share of the sums (and of the second
   // pass's, for an elevation).
-  std::vector<double> values(const double* point_sums, const int64_t* gate_sums,
+  std::vector<double> values(const double* point_sums, const int64_t* gate_sums, const int64_t* part_sums,
                              const double* fine_sums = nullptr) const;
 };
 
-// Every measure of the case, in the order point, elevation, flow (each in file order).
+// Every measure of the case, in the order point, elevation, flow, force (each in file order).
+// Throws InputError where a force's box holds no boundary particle of the setup.
 std::vector<CompiledMeasure> compile_measures(const CaseConfig& cfg, const SolverSetup& setup);
 
 // The query of the measures `which` (indices into ms), and where each one's sums start in it.
 struct MeasureBatch {
   MeasureQuery query;
-  std::vector<size_t> point_at, gate_at;  // per entry of `which`: first point, first gate
+  std::vector<size_t> point_at, gate_at, part_at;  // per entry of `which`: first point, gate, wall part
 };
 MeasureBatch batch_of(const std::vector<CompiledMeasure>& ms, const std::vector<size_t>& which);
 

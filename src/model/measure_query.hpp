@@ -8,8 +8,8 @@
 // bit-identical for any rank count:
 //  - a point is summed by the one process that owns its cell, over its own fluid particles and
 //    its ghosts (which hold every neighbour); every other process answers exact zeros;
-//  - a gate's sums are over owned fluid particles, each contribution rounded to a whole number
-//    of quanta, so they are integers and their sum does not depend on its order.
+//  - a gate's and a wall part's sums are over owned fluid particles, each contribution rounded to
+//    a whole number of quanta, so they are integers and their sum does not depend on its order.
 #include <cstdint>
 #include <vector>
 
@@ -33,9 +33,21 @@ struct FlowGate {
   double mass_quantum = 0;       // one unit of the integer mass sum [kg/s]
 };
 
+// A part of the walls: the boundary particles inside an axis-aligned box. Its sums are the force
+// the fluid exerts on them (minus the fluid particles' accelerations from their pairs with them,
+// times m: N, or N/m in 2D) and its moment about `about` (N m; N m/m in 2D: about z), each pair's
+// contribution rounded to a whole number of quanta.
+struct ForcePart {
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // absolute [m]
+  double about[3] = {0, 0, 0};                  // absolute [m]
+  double force_quantum = 0;                     // [N]
+  double moment_quantum = 0;                    // [N m]
+};
+
 struct MeasureQuery {
   std::vector<double> points;  // 3 per point, absolute [m]
   std::vector<FlowGate> gates;
+  std::vector<ForcePart> parts;
   size_t n_points() const { return points.size() / 3; }
 };
 
@@ -45,10 +57,14 @@ struct MeasureQuery {
 constexpr int kPointSums = 6;
 // Per gate, 2 integers: the volume flow and the mass flow in quanta.
 constexpr int kGateSums = 2;
+// Per wall part, 6 integers: the force (x, y, z) and the moment (about x, y, z; 2D: z only, the
+// others 0) in quanta.
+constexpr int kPartSums = 6;
 
 struct MeasureSums {
   std::vector<double> points;  // kPointSums per point
   std::vector<int64_t> gates;  // kGateSums per gate
+  std::vector<int64_t> parts;  // kPartSums per wall part
 };
 
 }  // namespace gridsph

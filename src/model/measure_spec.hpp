@@ -1,5 +1,5 @@
 #pragma once
-// The case's [[measure.point]], [[measure.elevation]] and [[measure.flow]] tables as read (case
+// The case's [[measure.point]], [[measure.elevation]], [[measure.flow]] and [[measure.force]] tables as read (case
 // frame, SI units). measure/measures.hpp turns them into solver queries and CSV rows.
 #include <array>
 #include <string>
@@ -57,11 +57,19 @@ struct FlowMeasure : MeasureCommon {
   double thickness = 0;      // 0: 4 dx
 };
 
+// The force (and moment) of the fluid on the boundary particles inside a box: a face of the tank,
+// a [[wall]] obstacle.
+struct ForceMeasure : MeasureCommon {
+  MeasureVec min{0, 0, 0}, max{0, 0, 0};
+  MeasureVec about{0, 0, 0};  // the moment's point (default: the box's centre)
+};
+
 struct MeasureSpecs {
   std::vector<PointMeasure> points;
   std::vector<ElevationMeasure> elevations;
   std::vector<FlowMeasure> flows;
-  bool empty() const { return points.empty() && elevations.empty() && flows.empty(); }
+  std::vector<ForceMeasure> forces;
+  bool empty() const { return points.empty() && elevations.empty() && flows.empty() && forces.empty(); }
 };
 
 }  // namespace gridsph

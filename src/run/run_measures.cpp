@@ -85,7 +85,7 @@ void RunMeasures::step(Solver& solver, double t, long long step) {
     std::vector<double> row = {t, double(step)};
     const std::vector<double> v =
         ms_[k].values(sums_.points.data() + b.point_at[i] * kPointSums, sums_.gates.data() + b.gate_at[i] * kGateSums,
-                      fine_sums_.points.data() + fine_at[i] * kPointSums);
+                      sums_.parts.data() + b.part_at[i] * kPartSums, fine_sums_.points.data() + fine_at[i] * kPointSums);
     row.insert(row.end(), v.begin(), v.end());
     pending_[k].push_back(std::move(row));
     ++pending_rows_;
@@ -100,6 +100,7 @@ void RunMeasures::reduce(MeasureSums& s) {
   if (group_.size() == 1) return;
   s.points = group_.reduce(s.points, std::vector<RunGroup::Op>(s.points.size(), RunGroup::Op::sum));
   for (int64_t& g : s.gates) g = group_.sum(g);
+  for (int64_t& p : s.parts) p = group_.sum(p);
 }
 
 void RunMeasures::flush() {

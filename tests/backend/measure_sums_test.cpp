@@ -54,6 +54,14 @@ MeasureQuery query() {
   g.half_u = kA, g.half_thickness = 2 * (kA / 12);
   g.volume_quantum = 1e-14, g.mass_quantum = 1e-11;
   q.gates.push_back(g);
+  ForcePart right;  // the tank's far wall
+  right.lo[0] = 4 * kA, right.lo[1] = -0.02, right.hi[0] = 4 * kA + 0.02, right.hi[1] = 0.2;
+  right.force_quantum = 1e-12, right.moment_quantum = 1e-14;
+  ForcePart floor;  // and its floor
+  floor.lo[0] = -0.02, floor.lo[1] = -0.02, floor.hi[0] = 0.25, floor.hi[1] = 0;
+  floor.about[0] = 2 * kA;
+  floor.force_quantum = 1e-12, floor.moment_quantum = 1e-14;
+  q.parts = {right, floor};
   return q;
 }
 
@@ -116,6 +124,8 @@ TEST_P(MeasureThreadsTest, ThreadCountChangesNoBit) {
   const Measured one = measure_after(c, 30, 1, q), two = measure_after(c, 30, 2, q);
   EXPECT_EQ(one.sums.points, two.sums.points);
   EXPECT_EQ(one.sums.gates, two.sums.gates);
+  EXPECT_EQ(one.sums.parts, two.sums.parts);
+  EXPECT_NE(one.sums.parts[kPartSums + 1], 0) << "the water should press on the floor";
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModes, MeasureSumsTest, ::testing::ValuesIn(backend_combos(all_modes())), combo_name);

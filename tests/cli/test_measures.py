@@ -25,7 +25,7 @@ BIN = os.environ.get("GRIDSPH_BIN", "build/gridsph")
 EMU = os.environ.get("GRIDSPH_EMULATED_BIN", "")
 SRC = os.environ.get("GRIDSPH_SOURCE_DIR", ".")
 TMP = tempfile.mkdtemp(prefix="gridsph_measures_")
-TANK = os.path.join(SRC, "cases", "hydrostatic_tank_2d.toml")  # a profile, a sensor every step, level gauges
+TANK = os.path.join(SRC, "cases", "hydrostatic_tank_2d.toml")  # a profile, a sensor every step, levels, forces
 SHORT = ["--set", "time.t_end=0.05", "--set", "time.frame_every=0", "--threads", "1", "--quiet"]
 
 
@@ -39,7 +39,7 @@ def measure_files(d):
 
 def same_measures(a, b):
     fa, fb = measure_files(a), measure_files(b)
-    assert fa == fb == ["floor_sensor.csv", "level.csv", "pressure_profile.csv"], (fa, fb)
+    assert fa == fb == ["floor.csv", "floor_sensor.csv", "level.csv", "pressure_profile.csv", "right_wall.csv"], (fa, fb)
     for f in fa:
         assert filecmp.cmp(os.path.join(a, "measure", f), os.path.join(b, "measure", f), shallow=False), f
 
@@ -109,7 +109,7 @@ def test_cuda_backend_measures_what_the_cpu_measures():
             for ra, rb in zip(a, b):
                 assert ra[1] == rb[1], (f, "steps differ")
                 for c, (x, y) in enumerate(zip(ra[2:], rb[2:])):
-                    scale = 1000.0 if hc[c + 2].startswith(("p", "rho")) else 1.0
+                    scale = 1000.0 if hc[c + 2].startswith(("p", "rho")) else 100.0 if hc[c + 2][0] in "FM" else 1.0
                     assert (math.isnan(x) and math.isnan(y)) or abs(x - y) <= 1e-4 * scale, (prec, f, hc[c + 2], x, y)
 
 
@@ -120,7 +120,7 @@ def test_plot_draws_the_measures():
     r = run(["plot", ref])
     assert r.returncode == 0, r.stderr + r.stdout
     pngs = sorted(os.listdir(os.path.join(ref, "plots")))
-    assert pngs == ["floor_sensor.png", "level.png", "pressure_profile.png"], pngs
+    assert pngs == ["floor.png", "floor_sensor.png", "level.png", "pressure_profile.png", "right_wall.png"], pngs
     out = os.path.join(TMP, "one_plot")
     r = run(["plot", ref, "level", "--out", out])
     assert r.returncode == 0, r.stderr
@@ -162,6 +162,8 @@ def test_bad_measure_tables_exit_2():
          ["measure.flow[0].thickness", ">= 0"]),
         (text + '\n[[measure.point]]\nname = "x"\nat = [[0.05, 0.05]]\nreference = "no_such_file.csv"\n',
          ["measure.point[2].reference", "not a readable file"]),
+        (text + '\n[[measure.force]]\nname = "air"\nmin = [0.02, 0.12]\nmax = [0.08, 0.14]\n',
+         ["measure.force[2].min", "no boundary particle"]),
     ]:
         case = os.path.join(TMP, "bad.toml")
         with open(case, "w") as f:
@@ -170,6 +172,8 @@ def test_bad_measure_tables_exit_2():
         assert r.returncode == 2, (r.returncode, r.stderr)
         for w in words:
             assert w in r.stderr, (w, r.stderr)
+        r = run(["check", case])  # found before a run, too
+        assert r.returncode == 2 and words[0] in r.stderr, (r.returncode, r.stderr)
 
 
 if __name__ == "__main__":

@@ -440,13 +440,24 @@ centre = [0.08, 0.05]
 normal = [1.0, 0.0]
 size = [0.1]
 every_steps = 1
+[[measure.force]]
+name = "far_wall"
+min = [0.2286, -0.02]
+max = [0.25, 0.3]
+every_steps = 1
+[[measure.force]]
+name = "floor"
+min = [-0.02, -0.02]
+max = [0.25, 0.0]
+every_steps = 2
 """
 
 
 def test_measures_are_bit_identical_on_1_2_and_3_ranks():
     """[[measure.*]] in a decomposed run: a point is summed by the process owning its cell (its
-    ghosts hold every neighbour), a gate's sums are integers: every file bit-identical on 1, 2 and
-    3 ranks, through the surge's crossing of the cuts, and on 2 ranks of the emulated device."""
+    ghosts hold every neighbour), a gate's and a wall part's sums are integers: every file
+    bit-identical on 1, 2 and 3 ranks, through the surge's crossing of the cuts and its impact on
+    the far wall, and on 2 ranks of the emulated device."""
     case = os.path.join(TMP, "dam_break_measures.toml")
     with open(os.path.join(SRC, "cases", "dam_break_2d.toml")) as f:
         text = f.read()
@@ -455,7 +466,7 @@ def test_measures_are_bit_identical_on_1_2_and_3_ranks():
     steps = ["--max-steps", "3000", "-p", "grid"]
     ref = run_case(0, os.path.join(TMP, "meas_1"), [case] + steps)
     names = sorted(os.listdir(os.path.join(ref, "measure")))
-    assert names == ["level.csv", "line.csv", "q.csv", "sensor.csv"], names
+    assert names == ["far_wall.csv", "floor.csv", "level.csv", "line.csv", "q.csv", "sensor.csv"], names
     q = list(csv.reader(open(os.path.join(ref, "measure", "q.csv"))))
     assert len(q) == 3001 and max(float(r[2]) for r in q[1:]) > 0, "the surge should pass the gate"
     for ranks in (2, 3):

@@ -8,6 +8,8 @@
 //     0.2 s; and the pressure is the scheme's, which stands about 4 % above the hydrostatic one at
 //     h = 1.3 dx: the SPH gradient of the Wendland kernel on the lattice sums to 0.974 of the
 //     true one, so a 2.7 % steeper pressure balances gravity (printed; gated under 6 %).
+//   - The same tank's [[measure.force]] on its right wall and floor, with each wall model: the
+//     hydrostatic force and the water's weight (below).
 //   - The dam break's impact on the far wall, sampled every step and every 5 ms by the same
 //     sensor (an 5 mm face at the wall's foot): the every-step series shows a peak far above any
 //     5 ms sample (measured 3083 against 1671 Pa), and where both sampled the same step they agree
@@ -84,6 +86,37 @@ TEST(MeasuresValidation, StillTankReadsItsHydrostaticPressureAndItsLevel) {
   EXPECT_EQ(floor.rows.back()[1] + 1, double(floor.rows.size())) << "every step has its row";
 }
 
+// [[measure.force]] on the shipped tank's right wall and floor under the modern scheme with each
+// wall model, averaged over 0.5 .. 1 s (settled, the start-up sloshing decays): the right wall
+// carries rho0 g H^2 / 2 = 49.05 N/m within 2 % (measured +0.13, +0.05, +0.05 % for repulsive,
+// dbc, mdbc), the floor the water's weight, 98.1 N/m, within 1 % (+0.17, +0.06, +0.05 %).
+TEST(MeasuresValidation, StillTankWallForcesAreHydrostatic) {
+  const double rho0 = 1000, g = 9.81, H = 0.1, L = 0.1;
+  for (const char* walls : {"repulsive", "dbc", "mdbc"}) {
+    const fs::path out = run(std::string("force_") + walls, source_file("cases/hydrostatic_tank_2d.toml"),
+                             {"scheme.preset=\"modern\"", std::string("scheme.walls=\"") + walls + "\"", "time.t_end=1.0",
+                              "time.frame_every=0", "run.threads=2"},
+                             false);
+    auto mean_late = [&](const char* name, const char* col) {
+      const CsvTable t = read_csv((out / "measure" / (std::string(name) + ".csv")).string());
+      const size_t c = column(t, col);
+      double sum = 0;
+      int n = 0;
+      for (const auto& row : t.rows)
+        if (row[0] >= 0.5) sum += row[c], ++n;
+      EXPECT_GT(n, 400) << name;
+      return n ? sum / n : 0.0;
+    };
+    const double side = mean_late("right_wall", "Fx"), floor = mean_late("floor", "Fy");
+    const double side_want = rho0 * g * H * H / 2, floor_want = -rho0 * g * H * L;
+    std::printf("%s walls: right wall Fx %.3f N/m (%+.2f %% of rho0 g H^2 / 2), floor Fy %.3f N/m (%+.2f %% of the "
+                "weight)\n",
+                walls, side, 100 * (side / side_want - 1), floor, 100 * (floor / floor_want - 1));
+    EXPECT_NEAR(side, side_want, 0.02 * side_want) << walls;
+    EXPECT_NEAR(floor, floor_want, 0.01 * -floor_want) << walls;
+  }
+}
+
 TEST(MeasuresValidation, DamBreakImpactPeakNeedsTheSensorRate) {
   const std::string sensors =
       "\n[[measure.point]]\nname = \"every_step\"\nat = [[0.2286, 0.0085]]\nface = \"disc\"\nface_size = 0.005\n"
@@ -134,7 +167,7 @@ TEST(MeasureFiles, StoppedAndResumedRunWritesEachRowOnce) {
   opt.resume = true;
   opt.overwrite = false;
   ASSERT_EQ(run_case(cfg, opt).status, "completed");
-  for (const char* name : {"floor_sensor", "level", "pressure_profile"}) {
+  for (const char* name : {"floor", "floor_sensor", "level", "pressure_profile", "right_wall"}) {
     const CsvTable a = read_csv((whole / "measure" / (std::string(name) + ".csv")).string());
     const CsvTable b = read_csv((part / "measure" / (std::string(name) + ".csv")).string());
     ASSERT_EQ(a.rows.size(), b.rows.size()) << name;

@@ -225,7 +225,7 @@ TEST(PeriodicFlows, PoiseuilleFlowBetweenNoSlipWalls) {
     auto flow_of = [&](Solver& s) {
       MeasureSums sums;
       s.measure(b.query, sums);
-      return ms[0].values(sums.points.data(), sums.gates.data())[0];
+      return ms[0].values(sums.points.data(), sums.gates.data(), sums.parts.data())[0];
     };
     const double q_exact = Poiseuille::g * std::pow(Poiseuille::H, 3) / (12 * Poiseuille::nu);
     auto fresh = make_solver(poiseuille_channel(n, 1.3), "cpu", "grid");
