@@ -14,6 +14,7 @@
 #include "core/interaction.hpp"
 #include "core/neighbour_rows.hpp"
 #include "core/particle_view.hpp"
+#include "core/physics/scheme_gather.hpp"
 #include "core/physics/scheme_terms.hpp"
 #include "model/measure_query.hpp"
 
@@ -54,6 +55,8 @@ GRIDSPH_HD void wall_force_contribution(int i, const FluidView<P, D>& f, const B
   if (f.ghost[i] || b.n == 0) return;
   const Vec<D, int32_t> ci = g.unlinear(f.lin[i]);
   const auto pos_i = P::template load<D>(f.x, f.cell, i);
+  Vec<D, typename P::Vel> v_i;
+  for (int d = 0; d < D; ++d) v_i[d] = f.v[d][i];
   const Real rho_i = f.rho[i], pr_i = pressure_term(rho_i, f.p[i]);
   const Real c_i = paper ? kc.eos.sound_speed(rho_i) : st.eos.sound_speed(rho_i);
   const Real reach2 = paper ? kc.kernel.support2 : st.wall_reach2(Real(kern.support2));
@@ -63,24 +66,13 @@ GRIDSPH_HD void wall_force_contribution(int i, const FluidView<P, D>& f, const B
     Real a[D];
     if (paper) {  // as force_of's wall loop
       Real vr = Real(0);
-      for (int d = 0; d < D; ++d) vr += Real(f.v[d][i]) * rij[d];
+      for (int d = 0; d < D; ++d) vr += Real(v_i[d]) * rij[d];
       Real s, amu;
       wall_pair<Real, D>(kc, rho_i, pr_i, c_i, r2, vr, s, amu);
       for (int d = 0; d < D; ++d) a[d] = s * rij[d];
-    } else {  // as scheme_force_of's wall loop
+    } else {  // scheme_force_of's wall neighbour
       Real vij[D];
-      Real vr = Real(0), gr = Real(0);
-      for (int d = 0; d < D; ++d) {
-        vij[d] = Real(f.v[d][i] - b.v[d][j]);
-        vr += vij[d] * rij[d];
-        gr += st.gravity[d] * rij[d];
-      }
-      const Real F = kern.grad_factor(r2);
-      const Real rho_j = b.rho[j];
-      const auto t = st.wall_state != Real(0)
-                         ? scheme_dbc_pair<Real, D>(st, F, r2, vr, rho_i, pr_i, c_i, rho_j, pressure_term(rho_j, b.p[j]),
-                                                    st.eos.sound_speed(rho_j))
-                         : scheme_wall_pair<Real, D>(st, F, r2, vr, gr, rho_i, pr_i, c_i);
+      const auto t = scheme_wall_neighbour<P, D>(st, kern, b, j, v_i, rij, r2, rho_i, pr_i, c_i, vij);
       for (int d = 0; d < D; ++d) a[d] = t.s * rij[d] + t.lam * vij[d];
     }
     double fj[3] = {0, 0, 0};

@@ -92,7 +92,7 @@ void CsvWriter::open(const std::string& path, const std::vector<std::string>& he
 }
 
 size_t CsvWriter::open_append(const std::string& path, const std::vector<std::string>& header,
-                              double keep_until_t) {
+                              double keep_until_t, double* last_kept_t) {
   close();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0) {
@@ -114,6 +114,7 @@ size_t CsvWriter::open_append(const std::string& path, const std::vector<std::st
     if (!(t <= keep_until_t + tol)) break;  // rows are in time order: everything after goes too
     kept += lines[i] + "\n";
     ++n;
+    if (last_kept_t) *last_kept_t = t;
   }
   write_file_atomic(path, kept);  // truncation never loses the kept rows, even on a crash
   f_ = std::fopen(path.c_str(), "ab");

@@ -26,8 +26,9 @@ class CsvWriter {
   // rest and any incomplete last line (an interrupted write), then appends after them.
   // The file's header must equal `header` exactly (else std::runtime_error: the columns
   // changed, e.g. other probes). A missing or empty file behaves like open().
-  // Returns the number of rows kept.
-  size_t open_append(const std::string& path, const std::vector<std::string>& header, double keep_until_t);
+  // Returns the number of rows kept; last_kept_t (if given) gets the last kept row's t.
+  size_t open_append(const std::string& path, const std::vector<std::string>& header, double keep_until_t,
+                     double* last_kept_t = nullptr);
 
   // One row; its length must equal the header's (else std::invalid_argument).
   void row(const std::vector<double>& values);

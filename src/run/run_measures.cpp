@@ -31,11 +31,7 @@ void RunMeasures::continue_after(double t, double dt_prev) {
     const double keep_until = dt_prev > 0 ? t - 0.5 * dt_prev : -1.0;
     for (size_t k = 0; k < ms_.size(); ++k) {
       const std::string path = (dir_ / (ms_[k].common.name + ".csv")).string();
-      const size_t kept = files_[k].open_append(path, ms_[k].columns, keep_until);
-      if (kept > 0) {
-        const CsvTable tab = read_csv(path);
-        if (!tab.rows.empty()) last[k] = tab.rows.back()[0];
-      }
+      files_[k].open_append(path, ms_[k].columns, keep_until, &last[k]);  // last[k] stays -1e300 without rows
     }
   }
   // Every process decides alike when a measure is due: the root's last rows, to all.

@@ -21,6 +21,30 @@ struct SchemeForce {
   Real dt;         // the particle's time-step bound (before the Courant factor)
 };
 
+// One wall neighbour j of fluid particle i (velocity v_i, rho_i, pr_i = p_i / rho_i^2, c_i) at
+// r_ij, r2: the pair's terms (its acceleration on i is s r_ij + lam v_ij), and v_ij. What
+// scheme_force_of adds per wall neighbour, and what the wall-force measure turns round
+// (core/wall_force_sums.hpp).
+template <class P, int D, class K, class VelVec>
+GRIDSPH_HD_INLINE SchemePair<typename P::Real> scheme_wall_neighbour(
+    const SchemeTerms<typename P::Real, D>& k, const K& kern, const BoundaryView<P, D>& b, int j, const VelVec& v_i,
+    const Vec<D, typename P::Real>& rij, typename P::Real r2, typename P::Real rho_i, typename P::Real pr_i,
+    typename P::Real c_i, typename P::Real (&vij)[D]) {
+  using Real = typename P::Real;
+  Real vr = Real(0), gr = Real(0);
+  for (int d = 0; d < D; ++d) {
+    vij[d] = Real(v_i[d] - b.v[d][j]);  // a repulsive or dbc wall's v is 0
+    vr += vij[d] * rij[d];
+    gr += k.gravity[d] * rij[d];
+  }
+  const Real F = kern.grad_factor(r2);
+  const Real rho_j = b.rho[j];
+  return k.wall_state != Real(0)
+             ? scheme_dbc_pair<Real, D>(k, F, r2, vr, rho_i, pr_i, c_i, rho_j, pressure_term(rho_j, b.p[j]),
+                                        k.eos.sound_speed(rho_j))
+             : scheme_wall_pair<Real, D>(k, F, r2, vr, gr, rho_i, pr_i, c_i);
+}
+
 // Momentum, viscosity, continuity and diffusion of particle i over every neighbour, then gravity
 // and the bound (scheme_finish). G: the renormalised density gradients (Antuono's diffusion).
 template <class P, int D, class K>
@@ -68,18 +92,7 @@ GRIDSPH_HD SchemeForce<typename P::Real, D> scheme_force_of(int i, const FluidVi
     for_each_near<P, D>(b, bc.start, g, ci, pos_i, k.wall_reach2(Real(kern.support2)), -1,
                         [&](int j, const auto& rij, Real r2) {
       Real vij[D];
-      Real vr = Real(0), gr = Real(0);
-      for (int d = 0; d < D; ++d) {
-        vij[d] = Real(v_i[d] - b.v[d][j]);  // a repulsive or dbc wall's v is 0
-        vr += vij[d] * rij[d];
-        gr += k.gravity[d] * rij[d];
-      }
-      const Real F = kern.grad_factor(r2);
-      const Real rho_j = b.rho[j];
-      const auto t = k.wall_state != Real(0)
-                         ? scheme_dbc_pair<Real, D>(k, F, r2, vr, rho_i, pr_i, c_i, rho_j, pressure_term(rho_j, b.p[j]),
-                                                    k.eos.sound_speed(rho_j))
-                         : scheme_wall_pair<Real, D>(k, F, r2, vr, gr, rho_i, pr_i, c_i);
+      const auto t = scheme_wall_neighbour<P, D>(k, kern, b, j, v_i, rij, r2, rho_i, pr_i, c_i, vij);
       for (int d = 0; d < D; ++d) acc[d] += t.s * rij[d] + t.lam * vij[d];
       drho += t.drho;
       max_mu = gmax(max_mu, t.abs_mu);
