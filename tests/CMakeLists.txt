@@ -27,9 +27,14 @@ add_dependencies(gridsph_tests gridsph)
 # scripts/test.sh runs ctest -j nproc. The Martin & Moyce validation runs (thousands of steps, a
 # minute or more each) run alone: two of them side by side, with the emulated device's OpenMP
 # teams spinning on the same cores, took 3x as long each (measured: 1,033 s in all against 392 s).
+# Every test that runs beside another gets one OpenMP thread (OMP_NUM_THREADS=1; a test that
+# sets its own thread count keeps it): two 2-thread teams on two cores wait for each other at
+# every barrier, spinning. On CI that made a 3 s still-water run take 597 s and a 27 s
+# Poiseuille run time out at 900 s. The tests that run alone keep every core.
+set(_one_thread ENVIRONMENT OMP_NUM_THREADS=1)
 set(_long_runs "*MartinMoyce*")
 gtest_discover_tests(gridsph_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 TEST_FILTER "-${_long_runs}"
-                     PROPERTIES TIMEOUT 900)
+                     PROPERTIES TIMEOUT 900 ${_one_thread})
 gtest_discover_tests(gridsph_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 TEST_FILTER "${_long_runs}"
                      PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
@@ -43,7 +48,7 @@ if(TARGET gridsph_cuda_emu)
   set(_emu_long "*MartinMoyce*:*HydrostaticTankStaysAtRest*:*DamBreakThroughWallImpact*")
   gtest_discover_tests(gridsph_tests_emu TEST_PREFIX "emu." NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
                        TEST_FILTER "*Cuda*-${_emu_long}"
-                       PROPERTIES TIMEOUT 900 LABELS emulated)
+                       PROPERTIES TIMEOUT 900 LABELS emulated ${_one_thread})
   gtest_discover_tests(gridsph_tests_emu TEST_PREFIX "emu." NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
                        TEST_FILTER "${_emu_long}"
                        PROPERTIES TIMEOUT 900 LABELS emulated RUN_SERIAL TRUE ENVIRONMENT GRIDSPH_EMU_PROTECT=0)
@@ -65,7 +70,7 @@ list(FILTER GRIDSPH_PY_TESTS EXCLUDE REGEX "/mpi/[^/]*\\.py$")  # below, with mp
 foreach(py ${GRIDSPH_PY_TESTS})
   get_filename_component(name ${py} NAME_WE)
   add_test(NAME py.${name} COMMAND /usr/bin/python3 ${py})
-  set(_py_env "GRIDSPH_BIN=$<TARGET_FILE:gridsph>" "GRIDSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set(_py_env "GRIDSPH_BIN=$<TARGET_FILE:gridsph>" "GRIDSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "OMP_NUM_THREADS=1")
   if(TARGET gridsph_emulated)
     list(APPEND _py_env "GRIDSPH_EMULATED_BIN=$<TARGET_FILE:gridsph_emulated>")
   endif()
