@@ -10,8 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
-import vtk
-from vtk.util.numpy_support import vtk_to_numpy
+from frame_arrays import read_frame
 
 
 def main():
@@ -21,13 +20,8 @@ def main():
     ap.add_argument("--color", default="speed")
     ap.add_argument("--title", default=None)
     a = ap.parse_args()
-    r = vtk.vtkXMLPolyDataReader()
-    r.SetFileName(a.frame)
-    r.Update()
-    poly = r.GetOutput()
-    pts = vtk_to_numpy(poly.GetPoints().GetData())
-    kind = vtk_to_numpy(poly.GetPointData().GetArray("type"))
-    val = vtk_to_numpy(poly.GetPointData().GetArray(a.color))
+    frame = read_frame(a.frame)
+    pts, kind, val = frame["Points"], frame["type"], frame[a.color]
     fluid, wall = kind == 0, kind == 1
     fig, ax = plt.subplots(figsize=(8, 4.2), dpi=110)
     ax.scatter(pts[wall, 0], pts[wall, 1], s=2, c="0.6", marker="s", linewidths=0)

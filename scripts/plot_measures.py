@@ -6,7 +6,8 @@ Called by `gridsph plot RUN_DIR [NAME...]`. Each measure gets one PNG with a pan
 whose case table names `reference = "file.csv"` (the case as run: RUN_DIR/case.toml) has that
 file drawn over it: its first column is t, and each other column goes to the panel of the
 measure's column of the same name (or of the same quantity: "p_2" -> the p panel), else to the
-first panel. Rows with NaN (a dry point, a gauge above the water) leave gaps.
+first panel; `reference_columns = ["P1", ...]` draws only those columns (one file of an experiment's
+sensors serving each sensor's measure). Rows with NaN (a dry point, a gauge above the water) leave gaps.
 """
 import argparse
 import csv
@@ -59,7 +60,7 @@ def references(run_dir):
     for tables in case.get("measure", {}).values():
         for t in tables:
             if t.get("reference"):
-                refs[t["name"]] = t["reference"]
+                refs[t["name"]] = (t["reference"], t.get("reference_columns"))
     return refs
 
 
@@ -81,8 +82,11 @@ def plot_one(run_dir, name, out_dir, reference):
         ax = axes[panels.index(quantity(c))]
         ax.plot(t, cols[k], lw=0.9, label=c)
     if reference:
-        rh, rc = read_table(reference)
+        path, only = reference
+        rh, rc = read_table(path)
         for k, c in enumerate(rh[1:], start=1):
+            if only and c not in only:
+                continue
             q = quantity(c)
             ax = axes[panels.index(q)] if q in panels else axes[0]
             ax.plot(rc[0], rc[k], "k.", ms=2.5, label=f"{c} (reference)")
@@ -93,7 +97,7 @@ def plot_one(run_dir, name, out_dir, reference):
             ax.legend(fontsize=7, loc="best")
     axes[-1].set_xlabel("t [s]")
     every = f"{len(t)} rows" if t else "no rows"
-    axes[0].set_title(f"{name} ({every})" + (f", reference {os.path.basename(reference)}" if reference else ""))
+    axes[0].set_title(f"{name} ({every})" + (f", reference {os.path.basename(reference[0])}" if reference else ""))
     fig.tight_layout()
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, name + ".png")

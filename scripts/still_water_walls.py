@@ -16,28 +16,20 @@ import math
 import os
 import sys
 import tomllib
-import xml.etree.ElementTree as ET
 
 import numpy as np
-import vtk
-from vtk.util.numpy_support import vtk_to_numpy
+
+from frame_arrays import read_frame, run_frames
 
 
 def last_frame(run):
-    pvd = ET.parse(os.path.join(run, "frames.pvd")).getroot()
-    sets = pvd.findall(".//DataSet")
-    last = max(sets, key=lambda d: float(d.get("timestep")))
-    return os.path.join(run, last.get("file")), float(last.get("timestep"))
+    t, path = run_frames(run)[-1]
+    return path, t
 
 
 def read(path):
-    rd = vtk.vtkXMLPolyDataReader() if path.endswith(".vtp") else vtk.vtkXMLPPolyDataReader()
-    rd.SetFileName(path)
-    rd.Update()
-    poly = rd.GetOutput()
-    pd = poly.GetPointData()
-    get = lambda name: vtk_to_numpy(pd.GetArray(name))
-    return vtk_to_numpy(poly.GetPoints().GetData()), get("velocity"), get("pressure"), get("type")
+    f = read_frame(path)
+    return f["Points"], f["velocity"], f["pressure"], f["type"]
 
 
 def analyse(run):

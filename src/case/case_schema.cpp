@@ -23,12 +23,14 @@ const std::vector<SchemaSection>& case_schema() {
       {"gauges", false, {"a", "front_min_neighbours", "column_band", "column_wall_x", "probe"}},
       {"gauges.probe", true, {"name", "position"}},
       {"measure", false, {"point", "elevation", "flow", "force"}},
-      {"measure.point", true, {"name", "every", "every_steps", "reference", "at", "from", "to", "n", "dry_threshold",
-                               "face", "face_size", "face_normal"}},
-      {"measure.elevation", true, {"name", "every", "every_steps", "reference", "at", "threshold", "from", "to"}},
-      {"measure.flow", true, {"name", "every", "every_steps", "reference", "centre", "normal", "size", "radius",
-                              "thickness"}},
-      {"measure.force", true, {"name", "every", "every_steps", "reference", "min", "max", "about"}},
+      {"measure.point", true, {"name", "every", "every_steps", "reference", "reference_columns", "at", "from", "to",
+                               "n", "dry_threshold", "face", "face_size", "face_normal"}},
+      {"measure.elevation", true, {"name", "every", "every_steps", "reference", "reference_columns", "at",
+                                   "threshold", "from", "to"}},
+      {"measure.flow", true, {"name", "every", "every_steps", "reference", "reference_columns", "centre", "normal",
+                              "size", "radius", "thickness"}},
+      {"measure.force", true, {"name", "every", "every_steps", "reference", "reference_columns", "min", "max",
+                               "about"}},
   };
   return s;
 }

@@ -1,9 +1,12 @@
 #include "case/measure_reader.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -72,6 +75,40 @@ std::string point_text(const MeasureVec& x, int n) {
   return s + "]";
 }
 
+// The first line of a CSV file, split at commas (the reference's column names).
+std::vector<std::string> csv_header(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string col; std::getline(ss, col, ',');) out.push_back(col);
+  return out;
+}
+
+// reference_columns = ["P1", ...]: names of the reference file's columns (its header), t excepted.
+std::vector<std::string> reference_columns(const View& v, const std::string& reference) {
+  std::vector<std::string> out;
+  const char* k = "reference_columns";
+  const toml::node* node = v.node(k);
+  if (!node) return out;
+  v.check(!reference.empty(), k, "needs a reference file (reference = \"file.csv\")");
+  const toml::array* a = node->as_array();
+  if (!a || a->empty()) v.fail(k, "must be a non-empty array of the reference file's column names");
+  const std::vector<std::string> header = csv_header(reference);
+  for (const toml::node& e : *a) {
+    const auto* s = e.as_string();
+    if (!s) v.fail(k, "must contain column names (strings) only");
+    const std::string col = s->get();
+    if (std::find(header.begin() + (header.empty() ? 0 : 1), header.end(), col) == header.end())
+      v.fail(k, fmt::format("names \"{}\", which is not a column of {} (its columns after t: {})", col, reference,
+                            fmt::join(header.begin() + (header.empty() ? 0 : 1), header.end(), ", ")));
+    out.push_back(col);
+  }
+  return out;
+}
+
 // The keys every measure has.
 void read_common(const TomlContext& ctx, const View& v, const CaseConfig& c, std::set<std::string>& names,
                  MeasureCommon& m) {
@@ -93,6 +130,7 @@ void read_common(const TomlContext& ctx, const View& v, const CaseConfig& c, std
     v.check(fs::is_regular_file(ref, ec), "reference", "is not a readable file (a CSV whose first column is t)");
     m.reference = fs::absolute(ref).lexically_normal().string();
   }
+  m.reference_columns = reference_columns(v, m.reference);
 }
 
 MeasureVec unit(const View& v, const char* k, const MeasureVec& n, int dim) {
@@ -208,6 +246,11 @@ std::string every_toml(const MeasureEvery& e) {
 std::string common_toml(const MeasureCommon& m) {
   std::string s = fmt::format("name = {}\n", toml_quote(m.name)) + every_toml(m.every);
   if (!m.reference.empty()) s += fmt::format("reference = {}\n", toml_quote(m.reference));
+  if (!m.reference_columns.empty()) {
+    s += "reference_columns = [";
+    for (size_t k = 0; k < m.reference_columns.size(); ++k) s += (k ? ", " : "") + toml_quote(m.reference_columns[k]);
+    s += "]\n";
+  }
   return s;
 }
 std::string list_toml(const std::vector<MeasureVec>& pts, int n) {

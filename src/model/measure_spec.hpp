@@ -18,11 +18,14 @@ struct MeasureEvery {
 };
 
 // What every measure has: its name (the file measure/NAME.csv), its rate, and an optional
-// reference data file for `gridsph plot` (a CSV whose first column is t; absolute path).
+// reference data file for `gridsph plot` (a CSV whose first column is t; absolute path), of which
+// only the columns named in reference_columns are drawn where it names any (one file of an
+// experiment's many sensors serves each sensor's measure).
 struct MeasureCommon {
   std::string name;
   MeasureEvery every;
   std::string reference;
+  std::vector<std::string> reference_columns;
 };
 
 // Pressure, density and velocity at points: the Shepard-normalised kernel interpolation over fluid

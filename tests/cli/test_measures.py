@@ -150,6 +150,18 @@ def test_plot_draws_the_reference_data():
     r = run(["plot", out, "level"])
     assert r.returncode == 0, r.stderr
     assert os.path.exists(os.path.join(out, "plots", "level.png"))
+    # One file of many sensors: reference_columns picks this measure's, and is written back as read
+    with open(ref_csv, "w") as f:
+        f.write("t,H1,H2\n0,0.1,0.5\n0.02,0.1,0.5\n0.04,0.1,0.5\n")
+    with open(case, "w") as f:
+        f.write(text.replace('reference = "level_reference.csv"',
+                             'reference = "level_reference.csv"\nreference_columns = ["H1"]'))
+    out = os.path.join(TMP, "with_reference_columns")
+    assert run(["run", case, "--out", out] + SHORT).returncode == 0
+    assert 'reference_columns = ["H1"]' in open(os.path.join(out, "case.toml")).read()
+    r = run(["plot", out, "level"])
+    assert r.returncode == 0, r.stderr
+    assert os.path.exists(os.path.join(out, "plots", "level.png"))
 
 
 def test_bad_measure_tables_exit_2():
@@ -164,6 +176,10 @@ def test_bad_measure_tables_exit_2():
          ["measure.point[2].reference", "not a readable file"]),
         (text + '\n[[measure.force]]\nname = "air"\nmin = [0.02, 0.12]\nmax = [0.08, 0.14]\n',
          ["measure.force[2].min", "no boundary particle"]),
+        (text + f'\n[[measure.point]]\nname = "x"\nat = [[0.05, 0.05]]\nreference = "{os.path.abspath(TANK)}"\n'
+         'reference_columns = ["P9"]\n', ["measure.point[2].reference_columns", "P9", "not a column"]),
+        (text + '\n[[measure.point]]\nname = "x"\nat = [[0.05, 0.05]]\nreference_columns = ["P1"]\n',
+         ["measure.point[2].reference_columns", "needs a reference file"]),
     ]:
         case = os.path.join(TMP, "bad.toml")
         with open(case, "w") as f:
