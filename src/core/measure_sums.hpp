@@ -96,11 +96,11 @@ GRIDSPH_HD void gate_contribution(const FluidView<P, D>& f, int i, const GridFra
   add(kGateSums * k + 1, int64_t(llround(mass * vn * w / gate.mass_quantum)));
 }
 
-// body(i) for every particle of the cells lo .. hi (inclusive, held here), row by row of x.
-GRIDSPH_HD_CALLS_FUNCTOR
-template <int D, class Body>
-GRIDSPH_HD void for_each_in_cells(const GridFrame<D>& g, const int32_t* start, const Vec<D, int32_t>& lo,
-                                  const Vec<D, int32_t>& hi, int64_t row, Body&& body) {
+// The particles [b, e) of row `row` of x in the cells lo .. hi (inclusive, held here): a row's
+// cells are contiguous in the cell-sorted order.
+template <int D>
+GRIDSPH_HD void row_in_cells(const GridFrame<D>& g, const int32_t* start, const Vec<D, int32_t>& lo,
+                             const Vec<D, int32_t>& hi, int64_t row, int32_t& b, int32_t& e) {
   Vec<D, int32_t> c = lo;
   int64_t r = row;
   for (int d = 1; d < D; ++d) {
@@ -109,9 +109,18 @@ GRIDSPH_HD void for_each_in_cells(const GridFrame<D>& g, const int32_t* start, c
     r /= n;
   }
   c[0] = lo[0];
-  const int32_t b = start[g.linear(c)];
+  b = start[g.linear(c)];
   c[0] = hi[0];
-  const int32_t e = start[g.linear(c) + 1];
+  e = start[g.linear(c) + 1];
+}
+
+// body(i) for every particle of row `row` of the cells lo .. hi.
+GRIDSPH_HD_CALLS_FUNCTOR
+template <int D, class Body>
+GRIDSPH_HD void for_each_in_cells(const GridFrame<D>& g, const int32_t* start, const Vec<D, int32_t>& lo,
+                                  const Vec<D, int32_t>& hi, int64_t row, Body&& body) {
+  int32_t b, e;
+  row_in_cells<D>(g, start, lo, hi, row, b, e);
   for (int i = b; i < e; ++i) body(i);
 }
 

@@ -19,6 +19,7 @@ namespace {  // each per-policy translation unit has its own copy
 
 constexpr int kBlockPair = 128;  // density and force kernels (register-heavy gathers)
 constexpr int kBlock = 256;      // everything else
+constexpr int kMeasureRowBlock = 64;  // a measure's row of cells: a few cells' particles
 
 inline int blocks_for(int64_t n, int bs) { return int((n + bs - 1) / bs); }
 

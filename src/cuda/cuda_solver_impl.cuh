@@ -153,29 +153,33 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
                                          cudaMemcpyDeviceToHost, stream));
     }
     if (n_gates > 0) {
-      if (m_gates_.size() < q.gates.size()) m_gates_.resize(q.gates.size());
       if (m_gate_sums_.size() < out.gates.size()) m_gate_sums_.resize(out.gates.size());
-      upload(m_gates_, q.gates, stream);
       GRIDSPH_CUDA_CHECK(cudaMemsetAsync(m_gate_sums_.data(), 0, out.gates.size() * sizeof(unsigned long long), stream));
-      if (n_ > 0)
-        launch("gate_sums", gate_sums_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(), g_,
-               static_cast<const FlowGate*>(m_gates_.data()), n_gates, phys_.mass, m_gate_sums_.data());
+      for (int k = 0; k < n_gates && n_ > 0; ++k) {
+        Vec<D, int32_t> lo, hi;
+        if (!gate_cells<D>(q.gates[size_t(k)], g_, lo, hi)) continue;
+        launch("gate_sums", gate_sums_kernel<P, D>, int(rows_in_cells<D>(lo, hi)), kMeasureRowBlock, stream, fluid(),
+               static_cast<const int32_t*>(fstart_.data()), g_, q.gates[size_t(k)], k, lo, hi, phys_.mass,
+               m_gate_sums_.data());
+      }
       GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(out.gates.data(), m_gate_sums_.data(),
                                          out.gates.size() * sizeof(unsigned long long), cudaMemcpyDeviceToHost, stream));
     }
     const int n_parts = int(q.parts.size());
     out.parts.assign(size_t(n_parts) * kPartSums, 0);
     if (n_parts > 0) {
-      if (m_parts_.size() < q.parts.size()) m_parts_.resize(q.parts.size());
       if (m_part_sums_.size() < out.parts.size()) m_part_sums_.resize(out.parts.size());
-      upload(m_parts_, q.parts, stream);
       GRIDSPH_CUDA_CHECK(cudaMemsetAsync(m_part_sums_.data(), 0, out.parts.size() * sizeof(unsigned long long), stream));
       if (n_ > 0 && b_.view().n > 0)
         with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
-          launch("part_sums", part_sums_kernel<P, D, decltype(kern)>, blocks_for(n_, kBlockPair), kBlockPair, stream,
-                 fluid(), b_.view(), static_cast<const int32_t*>(bstart_dev_.data()), g_, kern, k_, st_,
-                 paper_ ? 1 : 0, static_cast<const ForcePart*>(m_parts_.data()), n_parts, phys_.mass,
-                 m_part_sums_.data());
+          for (int k = 0; k < n_parts; ++k) {
+            Vec<D, int32_t> lo, hi;
+            if (!part_cells<D>(q.parts[size_t(k)], g_, lo, hi)) continue;
+            launch("part_sums", part_sums_kernel<P, D, decltype(kern)>, int(rows_in_cells<D>(lo, hi)),
+                   kMeasureRowBlock, stream, fluid(), static_cast<const int32_t*>(fstart_.data()), b_.view(),
+                   static_cast<const int32_t*>(bstart_dev_.data()), g_, kern, k_, st_, paper_ ? 1 : 0,
+                   q.parts[size_t(k)], k, lo, hi, phys_.mass, m_part_sums_.data());
+          }
         });
       GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(out.parts.data(), m_part_sums_.data(),
                                          out.parts.size() * sizeof(unsigned long long), cudaMemcpyDeviceToHost, stream));
@@ -808,10 +812,8 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   DeviceBuffer<Real> grad_[D];                 // Antuono's renormalised density gradient, per axis
   DeviceBuffer<Real> wall_drho_, wall_rho_n_;  // dynamic walls: drho/dt; the density at a symplectic step's start
   bool walls_ready_ = false;                   // dynamic walls: their first density has been set
-  // Measurements: the query's points and gates, and their sums (grown on demand, kept).
+  // Measurements: the query's points, and the sums of its points, gates and parts (grown on demand, kept).
   DeviceBuffer<double> m_points_, m_point_sums_;
-  DeviceBuffer<FlowGate> m_gates_;
-  DeviceBuffer<ForcePart> m_parts_;
   DeviceBuffer<unsigned long long> m_gate_sums_, m_part_sums_;
   std::unique_ptr<CudaFrameSource<P, D>> frames_;  // last: it goes first
 };

@@ -1,7 +1,7 @@
 #pragma once
-// The measurements' kernels (model/measure_query.hpp): one thread per sample point, one thread per
-// fluid particle for the flow gates and the wall parts, each calling the shared sums of core/measure_sums.hpp that the
-// CPU backend calls. The gates' sums are integers, so their atomic adds give the same total in any
+// The measurements' kernels (model/measure_query.hpp): one thread per sample point, and for the
+// flow gates and the wall parts one thread per fluid particle of the cells around them, each
+// calling the shared sums of core/measure_sums.hpp that the CPU backend calls. The gates' sums are integers, so their atomic adds give the same total in any
 // order.
 #include <cuda_runtime.h>
 
@@ -22,37 +22,31 @@ __global__ void point_sums_kernel(FluidView<P, D> f, const int32_t* start, GridF
   point_sums<P, D>(f, start, g, own, kern, mass, points + 3 * k, out + size_t(k) * kPointSums);
 }
 
-// One thread per fluid particle; each gate and part first checks the particle's cell against its
-// cell box.
+// A gate's and a wall part's sums visit only the particles of the cells around them, as on the
+// CPU: one block per row of x of their cell box (lo .. hi), its threads striding over the row's
+// particles.
 template <class P, int D>
-__global__ void gate_sums_kernel(FluidView<P, D> f, GridFrame<D> g, const FlowGate* gates, int n_gates, double mass,
-                                 unsigned long long* sums) {
-  const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i >= f.n) return;
-  const Vec<D, int32_t> c = g.unlinear(f.lin[i]);
-  for (int k = 0; k < n_gates; ++k) {
-    Vec<D, int32_t> lo, hi;
-    if (!gate_cells<D>(gates[k], g, lo, hi) || !in_cells<D>(c, lo, hi)) continue;
-    gate_contribution<P, D>(f, i, g, gates[k], k, mass, [sums](int slot, int64_t v) {
+__global__ void gate_sums_kernel(FluidView<P, D> f, const int32_t* start, GridFrame<D> g, FlowGate gate, int k,
+                                 Vec<D, int32_t> lo, Vec<D, int32_t> hi, double mass, unsigned long long* sums) {
+  int32_t b, e;
+  row_in_cells<D>(g, start, lo, hi, int64_t(blockIdx.x), b, e);
+  for (int i = b + int(threadIdx.x); i < e; i += int(blockDim.x))
+    gate_contribution<P, D>(f, i, g, gate, k, mass, [sums](int slot, int64_t v) {
       if (v != 0) atomicAdd(sums + slot, static_cast<unsigned long long>(v));  // two's complement: sums wrap exactly
     });
-  }
 }
 
 template <class P, int D, class K>
-__global__ void part_sums_kernel(FluidView<P, D> f, BoundaryView<P, D> b, const int32_t* bstart, GridFrame<D> g,
-                                 K kern, Constants<typename P::Real, D> kc, SchemeTerms<typename P::Real, D> st,
-                                 int paper, const ForcePart* parts, int n_parts, double mass, unsigned long long* sums) {
-  const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i >= f.n) return;
-  const Vec<D, int32_t> c = g.unlinear(f.lin[i]);
-  for (int k = 0; k < n_parts; ++k) {
-    Vec<D, int32_t> lo, hi;
-    if (!part_cells<D>(parts[k], g, lo, hi) || !in_cells<D>(c, lo, hi)) continue;
-    wall_force_contribution<P, D>(i, f, b, bstart, g, kern, kc, st, paper, parts[k], k, mass, [sums](int slot, int64_t v) {
+__global__ void part_sums_kernel(FluidView<P, D> f, const int32_t* start, BoundaryView<P, D> b_view,
+                                 const int32_t* bstart, GridFrame<D> g, K kern, Constants<typename P::Real, D> kc,
+                                 SchemeTerms<typename P::Real, D> st, int paper, ForcePart part, int k,
+                                 Vec<D, int32_t> lo, Vec<D, int32_t> hi, double mass, unsigned long long* sums) {
+  int32_t b, e;
+  row_in_cells<D>(g, start, lo, hi, int64_t(blockIdx.x), b, e);
+  for (int i = b + int(threadIdx.x); i < e; i += int(blockDim.x))
+    wall_force_contribution<P, D>(i, f, b_view, bstart, g, kern, kc, st, paper, part, k, mass, [sums](int slot, int64_t v) {
       atomicAdd(sums + slot, static_cast<unsigned long long>(v));
     });
-  }
 }
 
 }  // namespace
