@@ -10,7 +10,8 @@ file(GLOB_RECURSE GRIDSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 if(NOT GRIDSPH_VIEW)  # tests/view/ tests the view library (the window itself: cli/test_view.py)
   list(FILTER GRIDSPH_TEST_SOURCES EXCLUDE REGEX "/view/[^/]*_test\\.cpp$")
 endif()
-add_library(gridsph_test_objects OBJECT ${GRIDSPH_TEST_SOURCES} support/backends.cpp support/source_files.cpp)
+add_library(gridsph_test_objects OBJECT ${GRIDSPH_TEST_SOURCES} support/backends.cpp support/source_files.cpp
+            support/gauges_reference.cpp)
 target_link_libraries(gridsph_test_objects PUBLIC gridsph_lib GTest::gtest)
 target_include_directories(gridsph_test_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(gridsph_test_objects PUBLIC

@@ -2,15 +2,18 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <istream>
+#include <limits>
 #include <ostream>
 
 #include "core/constants.hpp"
 #include "core/integrate.hpp"
 #include "core/interaction.hpp"
+#include "core/fluid_totals.hpp"
 #include "core/measure_sums.hpp"
 #include "core/wall_force_sums.hpp"
 #include "cpu/cell_sort.hpp"
@@ -67,6 +70,8 @@ class CpuSolver final : public SolverBase<P, D> {
                          &out.points[size_t(k) * kPointSums]);
     });
     out.parts.assign(q.parts.size() * kPartSums, 0);
+    out.totals.clear();
+    out.totals_max.clear();
     const int32_t* const fs = fstart_.data();
     // The gates and the wall parts visit only the particles of the cells around them, row by row
     // of their cell box; the integer sums make the rows' order irrelevant.
@@ -82,6 +87,7 @@ class CpuSolver final : public SolverBase<P, D> {
         });
       out.gates[kGateSums * k] = vol, out.gates[kGateSums * k + 1] = mass_flow;
     }
+    if (q.totals.on) totals(q.totals, out);
     if (q.parts.empty()) return;
     const auto b = hp_.boundary_view();
     const int32_t* const bs = bstart_.data();
@@ -103,6 +109,22 @@ class CpuSolver final : public SolverBase<P, D> {
   }
 
  private:
+  // The fluid's totals (core/fluid_totals.hpp): integer sums and maxima, the same in any order.
+  void totals(const FluidTotals& q, MeasureSums& out) const {
+    const auto f = hp_.fluid_view();
+    const int32_t* const fs = fstart_.data();
+    int64_t sum[kTotalSums] = {};
+    double front = -std::numeric_limits<double>::infinity(), top = front;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : sum[:kTotalSums]) \
+    reduction(max : front, top)
+    for (int i = 0; i < f.n; ++i)
+      totals_contribution<P, D>(
+          f, fs, g_, q, i, [&](int k, double v) { (k ? top : front) = std::max(k ? top : front, v); },
+          [&](int k, int64_t v) { sum[k] += v; });
+    out.totals.assign(sum, sum + kTotalSums);
+    out.totals_max = {front, top};
+  }
+
   // Bins the fluid particles (the key pass of the sort; the lost ones into the last bin),
   // orders each cell by id, records and drops the lost particles, and reorders every permuted
   // field in one gather pass into the shadow arrays, which then swap places with the live ones.

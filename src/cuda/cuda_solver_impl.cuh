@@ -184,7 +184,27 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(out.parts.data(), m_part_sums_.data(),
                                          out.parts.size() * sizeof(unsigned long long), cudaMemcpyDeviceToHost, stream));
     }
+    out.totals.clear();
+    out.totals_max.clear();
+    if (q.totals.on) {
+      // sums then maxima (keys), zeroed: key 0 is below every value
+      if (m_totals_.size() < size_t(kTotalSums + kTotalMaxima)) m_totals_.resize(size_t(kTotalSums + kTotalMaxima));
+      GRIDSPH_CUDA_CHECK(
+          cudaMemsetAsync(m_totals_.data(), 0, size_t(kTotalSums + kTotalMaxima) * sizeof(unsigned long long), stream));
+      if (n_ > 0)
+        launch("totals", totals_kernel<P, D>, std::min(kTotalsBlocks, blocks_for(n_, kBlock)), kBlock, stream, fluid(),
+               static_cast<const int32_t*>(fstart_.data()), g_, q.totals, m_totals_.data(),
+               m_totals_.data() + kTotalSums);
+      totals_host_.resize(size_t(kTotalSums + kTotalMaxima));
+      GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(totals_host_.data(), m_totals_.data(),
+                                         totals_host_.size() * sizeof(unsigned long long), cudaMemcpyDeviceToHost,
+                                         stream));
+    }
     GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+    if (q.totals.on) {
+      for (int k = 0; k < kTotalSums; ++k) out.totals.push_back(static_cast<int64_t>(totals_host_[size_t(k)]));
+      for (int k = 0; k < kTotalMaxima; ++k) out.totals_max.push_back(key_value(totals_host_[size_t(kTotalSums + k)]));
+    }
   }
 
   // The live view's frames on the device (cuda/device_frames.cuh), made on first use. A process
@@ -814,7 +834,8 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   bool walls_ready_ = false;                   // dynamic walls: their first density has been set
   // Measurements: the query's points, and the sums of its points, gates and parts (grown on demand, kept).
   DeviceBuffer<double> m_points_, m_point_sums_;
-  DeviceBuffer<unsigned long long> m_gate_sums_, m_part_sums_;
+  DeviceBuffer<unsigned long long> m_gate_sums_, m_part_sums_, m_totals_;
+  std::vector<unsigned long long> totals_host_;  // the totals' sums and maxima, copied back
   std::unique_ptr<CudaFrameSource<P, D>> frames_;  // last: it goes first
 };
 

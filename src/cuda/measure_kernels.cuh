@@ -7,6 +7,7 @@
 
 #include <cstdint>
 
+#include "core/fluid_totals.hpp"
 #include "core/measure_sums.hpp"
 #include "core/wall_force_sums.hpp"
 #include "core/particle_view.hpp"
@@ -47,6 +48,33 @@ __global__ void part_sums_kernel(FluidView<P, D> f, const int32_t* start, Bounda
     wall_force_contribution<P, D>(i, f, b_view, bstart, g, kern, kc, st, paper, part, k, mass, [sums](int slot, int64_t v) {
       atomicAdd(sums + slot, static_cast<unsigned long long>(v));
     });
+}
+
+// The fluid's totals (core/fluid_totals.hpp): each thread adds up the particles of its stride
+// first, so that the atomics are per thread, not per particle. The sums are integers and the
+// maxima are keys of the same order, so the atomics give the same result in any order.
+constexpr int kTotalsBlocks = 256;
+template <class P, int D>
+__global__ void totals_kernel(FluidView<P, D> f, const int32_t* start, GridFrame<D> g, FluidTotals q,
+                              unsigned long long* sums, unsigned long long* maxima) {
+  int64_t sum[kTotalSums];
+  for (int k = 0; k < kTotalSums; ++k) sum[k] = 0;
+  double most[kTotalMaxima];
+  bool any[kTotalMaxima] = {false, false};
+  for (int k = 0; k < kTotalMaxima; ++k) most[k] = 0;
+  const int stride = int(gridDim.x * blockDim.x);
+  for (int i = int(blockIdx.x * blockDim.x + threadIdx.x); i < f.n; i += stride)
+    totals_contribution<P, D>(
+        f, start, g, q, i,
+        [&](int k, double v) {
+          if (!any[k] || v > most[k]) most[k] = v;
+          any[k] = true;
+        },
+        [&](int k, int64_t v) { sum[k] += v; });
+  for (int k = 0; k < kTotalSums; ++k)
+    if (sum[k] != 0) atomicAdd(sums + k, static_cast<unsigned long long>(sum[k]));  // two's complement
+  for (int k = 0; k < kTotalMaxima; ++k)
+    if (any[k]) atomicMax(maxima + k, static_cast<unsigned long long>(max_key(most[k])));
 }
 
 }  // namespace

@@ -26,14 +26,17 @@
 //   x_com, y_com (, z_com in 3D)
 //             centre of mass of the fluid [m] (all fluid particles carry the same mass);
 //             NaN if there is no fluid. 1D and 2D have x_com, y_com; 3D adds z_com.
-// Velocities are the snapshot's (the leapfrog's half-step velocities).
-// The neighbour search is a hashed cell grid of cell size 2h (the support) in double: O(N) per call.
+// Velocities are the leapfrog's half-step velocities, as the frames show them.
+//
+// The solver measures them on its own backend, from its own particle arrays (no snapshot crosses
+// to the host): the probes are Shepard sums at points, as [[measure.point]]'s, and the rest are
+// the fluid's totals (model/measure_query.hpp, core/fluid_totals.hpp). The maxima are exact and
+// the sums are integers, so a row is the same for any thread count and any process count.
 #include <string>
 #include <vector>
 
 #include "model/case_config.hpp"
-#include "model/run_group.hpp"
-#include "model/snapshot.hpp"
+#include "model/measure_query.hpp"
 #include "model/solver_setup.hpp"
 
 namespace gridsph {
@@ -46,6 +49,8 @@ struct GaugeContext {
   double mass = 0;               // mass of one fluid particle [kg, or kg/m^(3-D)]
   double g = 0;                  // |gravity| [m/s^2]
   KernelKind kernel = KernelKind::cubic;  // the run's kernel (the probes' W, the support of the neighbour counts)
+  double c0 = 1;                 // speed of sound [m/s]: with the mass, the scale of the energy's integers
+  double extent = 1;             // the largest |coordinate| of the domain, case frame [m]: the positions' scale
 };
 
 // The context of a case: its origin, dx, and h, mass, |g| and the kernel as the particle builder
@@ -54,18 +59,12 @@ GaugeContext make_gauge_context(const CaseConfig& cfg, const SolverSetup& setup)
 
 std::vector<std::string> gauge_columns(const GaugeSpec& spec, int dim);
 
-// One row matching gauge_columns(spec, ctx.dim). Throws std::invalid_argument if h <= 0,
-// ctx.dim is not 1, 2 or 3, or the snapshot's arrays are shorter than its counts.
-std::vector<double> measure_gauges(const Snapshot& s, const GaugeSpec& spec, const GaugeContext& ctx);
+// What the solver is asked for a row: the probes as points, and the fluid's totals.
+MeasureQuery gauge_query(const GaugeSpec& spec, const GaugeContext& ctx);
 
-// The same in two halves, for a decomposed run: what one process measures of its own fluid
-// particles (the snapshot's ghosts, after them, count as neighbours only), combined over the
-// processes with gauge_partial_ops (max of the front and the column top, sums of the energy,
-// the centre of mass and the probes' Shepard sums), then turned into the row. The maxima are
-// exact; the sums agree with a single process's to rounding.
-std::vector<double> gauge_partial(const Snapshot& s, const GaugeSpec& spec, const GaugeContext& ctx);
-std::vector<RunGroup::Op> gauge_partial_ops(const GaugeSpec& spec);
-std::vector<double> gauge_row(double t, const std::vector<double>& combined, const GaugeSpec& spec,
-                              const GaugeContext& ctx);
+// The row at time t, matching gauge_columns(spec, ctx.dim), from the solver's answer to
+// gauge_query (summed over the processes of a decomposed run: points and totals added, maxima
+// taken).
+std::vector<double> gauge_row(double t, const MeasureSums& sums, const GaugeSpec& spec, const GaugeContext& ctx);
 
 }  // namespace gridsph

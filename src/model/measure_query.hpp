@@ -44,10 +44,31 @@ struct ForcePart {
   double moment_quantum = 0;                    // [N m]
 };
 
+// The dam break's gauges of the fluid as a whole (measure/gauges.hpp): the surge front, the
+// residual column and the totals. Positions are in the case frame (absolute minus `origin`).
+//  - The front is the largest x, and the column top the largest vertical coordinate among those
+//    with x in [column_lo, column_hi], over the non-stray fluid particles: those with at least
+//    `need` fluid neighbours (ghosts included, itself not) closer than the kernel's support,
+//    distances taken in double from the policy's positions. Maxima are exact in any order.
+//  - The sums of 0.5 m |v|^2, of the position and the count of own fluid particles, each term cut
+//    into kTotalLimbs integers (core/fluid_totals.hpp) so that they add up exactly in any order:
+//    the totals are the same for any thread or process count.
+struct FluidTotals {
+  bool on = false;
+  double origin[3] = {0, 0, 0};  // the case origin, absolute [m]
+  double support2 = 0;           // the kernel's support, squared [m^2]
+  int need = 0;                  // neighbours a particle needs to count for the front and column
+  double column_lo = 0, column_hi = 0;  // the column's band of x, case frame [m]
+  double mass = 0;               // of one fluid particle [kg]
+  int energy_exp = 0;            // the energy's top limb counts units of 2^energy_exp [J]
+  int position_exp = 0;          // the position's top limb counts units of 2^position_exp [m]
+};
+
 struct MeasureQuery {
   std::vector<double> points;  // 3 per point, absolute [m]
   std::vector<FlowGate> gates;
   std::vector<ForcePart> parts;
+  FluidTotals totals;
   size_t n_points() const { return points.size() / 3; }
 };
 
@@ -60,11 +81,19 @@ constexpr int kGateSums = 2;
 // Per wall part, 6 integers: the force (x, y, z) and the moment (about x, y, z; 2D: z only, the
 // others 0) in quanta.
 constexpr int kPartSums = 6;
+// The fluid's totals: kTotalLimbs integers per sum (the kinetic energy, then the position's x, y,
+// z), then the count of own fluid particles; and 2 maxima, the front and the column top (-inf
+// where no particle qualifies).
+constexpr int kTotalLimbs = 3;
+constexpr int kTotalSums = 4 * kTotalLimbs + 1;
+constexpr int kTotalMaxima = 2;
 
 struct MeasureSums {
   std::vector<double> points;  // kPointSums per point
   std::vector<int64_t> gates;  // kGateSums per gate
   std::vector<int64_t> parts;  // kPartSums per wall part
+  std::vector<int64_t> totals;      // kTotalSums, when the query asks for them
+  std::vector<double> totals_max;   // kTotalMaxima, when the query asks for them
 };
 
 }  // namespace gridsph

@@ -13,8 +13,6 @@ struct Snapshot {
   long long step = 0;
   size_t n_fluid = 0;                 // fluid particles come first
   size_t n_boundary = 0;              // then boundary particles
-  size_t n_ghost = 0;                 // decomposed runs, when asked for: then ghost fluid particles
-                                      // (copies of other processes' particles near this one's block)
   std::vector<double> pos;            // 3 per particle [m]
   std::vector<double> vel;            // 3 per particle [m/s] (half-step velocity of the leapfrog)
   std::vector<double> rho;            // [kg/m^D]; boundary particles carry rho0

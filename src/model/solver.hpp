@@ -63,9 +63,6 @@ class Solver {
   // Particles in double, absolute coordinates, fluid first then boundary, each set ordered by id
   // (removed particles are missing, so ids can have gaps).
   virtual void snapshot(Snapshot& out) const = 0;
-  // The same with this process's ghost fluid particles after them (Snapshot::n_ghost): what a
-  // measurement needs to see every neighbour of its own particles in a decomposed run.
-  virtual void snapshot_with_ghosts(Snapshot& out) const = 0;
 
   // The sums of a measurement (model/measure_query.hpp) at the state after begin_step, from the
   // backend's own arrays; out is resized to the query. Changes nothing of the run.

@@ -166,35 +166,31 @@ struct HostParticles {
   }
 
   // The particles this process owns (all of them in a single process): fluid, then boundary
-  // (those in the owned cells), each in id order; with `ghosts`, the ghost fluid particles after
-  // them (Snapshot::n_ghost). Fluid ids may have gaps where particles were removed or live
-  // elsewhere: a counting pass over the ids orders them when they are dense, a sort otherwise.
-  void fill_snapshot(Snapshot& out, const GridFrame<D>& g, double rho0, const CellBox<D>& own,
-                     bool ghosts = false) const {
+  // (those in the owned cells), each in id order. Fluid ids may have gaps where particles were
+  // removed or live elsewhere: a counting pass over the ids orders them when they are dense, a sort otherwise.
+  void fill_snapshot(Snapshot& out, const GridFrame<D>& g, double rho0, const CellBox<D>& own) const {
     const auto fv = fluid_view();
     const auto bv = boundary_view();
-    std::vector<int32_t> fluid, ghost, boundary;
-    for (int i = 0; i < fv.n; ++i) (fv.ghost[i] ? ghost : fluid).push_back(i);
+    std::vector<int32_t> fluid, boundary;
+    for (int i = 0; i < fv.n; ++i)
+      if (!fv.ghost[i]) fluid.push_back(i);
     for (int i = 0; i < bv.n; ++i)
       if (own.contains(P::cell_of(P::template load<D>(bv.x, bv.cell, i), g))) boundary.push_back(i);
     order_by_id(fluid, fv.id);
     order_by_id(boundary, bv.id);
-    if (!ghosts) ghost.clear();
-    const size_t n = fluid.size(), m = boundary.size(), ng = ghost.size(), all = n + m + ng;
+    const size_t n = fluid.size(), m = boundary.size(), all = n + m;
     out.dim = D;
     out.n_fluid = n;
     out.n_boundary = m;
-    out.n_ghost = ng;
     out.pos.assign(3 * all, 0.0);
     out.vel.assign(3 * all, 0.0);
     out.rho.assign(all, rho0);
     out.p.assign(all, 0.0);
     out.id.resize(all);
     out.type.assign(all, 0);
-    // own particles inside the domain on a periodic axis; ghosts where they are (images)
+    // own particles inside the domain on a periodic axis
     auto put_fluid = [&](size_t k, int32_t i) {
-      const auto pos = P::template load<D>(fv.x, fv.cell, i);
-      const auto xd = P::to_double(fv.ghost[i] ? pos : wrapped(pos, g), g);
+      const auto xd = P::to_double(wrapped(P::template load<D>(fv.x, fv.cell, i), g), g);
       for (int d = 0; d < D; ++d) {
         out.pos[3 * k + d] = xd[d];
         out.vel[3 * k + d] = double(fv.v[d][i]);
@@ -216,7 +212,6 @@ struct HostParticles {
       out.id[n + k] = bv.id[i];
       out.type[n + k] = 1;
     }
-    for (size_t k = 0; k < ng; ++k) put_fluid(n + m + k, ghost[k]);
   }
 
   // Orders indices by their particle's id: a counting pass when the ids are dense (the usual

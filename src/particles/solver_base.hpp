@@ -85,10 +85,6 @@ class SolverBase : public Solver, public HaloStore {
     pull(kSnapshot);
     hp_.fill_snapshot(out, g_, rho0_, own_);
   }
-  void snapshot_with_ghosts(Snapshot& out) const final {
-    pull(kSnapshot);
-    hp_.fill_snapshot(out, g_, rho0_, own_, true);
-  }
   // This process's own particles (in a decomposed run, the states of all processes are merged
   // into one checkpoint by the run loop: checkpoint_file.cpp).
   void save_state(std::ostream& out) const final {

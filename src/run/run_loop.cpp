@@ -69,6 +69,7 @@ class RunOutputs {
         cfg_(cfg),
         group_(group),
         ctx_(make_gauge_context(cfg, setup)),
+        gauge_query_(gauge_query(cfg.gauges, ctx_)),
         columns_(gauge_columns(cfg.gauges, cfg.dim)),
         pvd_((dir / "frames.pvd").string()) {}
 
@@ -109,13 +110,13 @@ class RunOutputs {
     }
     seconds_ += since(t0);
   }
-  // One row of gauges.csv: every process's partial (its own fluid, ghosts as neighbours)
-  // combined, written by the root.
-  void gauges(const Snapshot& snap) {
+  // One row of gauges.csv, measured by the solver on its backend (measure/gauges.hpp): every
+  // process's sums combined, written by the root.
+  void gauges(Solver& solver, double t) {
     const auto t0 = Clock::now();
-    std::vector<double> part = gauge_partial(snap, cfg_.gauges, ctx_);
-    if (group_.size() > 1) part = group_.reduce(part, gauge_partial_ops(cfg_.gauges));
-    if (group_.root()) gauges_.row(gauge_row(snap.t, part, cfg_.gauges, ctx_));
+    solver.measure(gauge_query_, gauge_sums_);
+    reduce_sums(group_, gauge_sums_);
+    if (group_.root()) gauges_.row(gauge_row(t, gauge_sums_, cfg_.gauges, ctx_));
     seconds_ += since(t0);
   }
   // lost_particles.csv: one row per removed particle (positions absolute, as in the frames;
@@ -139,6 +140,8 @@ class RunOutputs {
   const CaseConfig& cfg_;
   RunGroup& group_;
   GaugeContext ctx_;
+  MeasureQuery gauge_query_;
+  MeasureSums gauge_sums_;
   std::vector<std::string> columns_;
   CsvWriter gauges_, lost_;
   PvdWriter pvd_;
@@ -208,13 +211,12 @@ class TimeLoop {
         account_lost();
         measures_.step(solver_, ls_.t, ls_.step);  // the state at t_n, as the outputs see it
         if (dt_first == 0) dt_first = dt_stable;
-        bool output_now = false;
+        bool snapshot_now = false;
         if (output_due) {
-          output(sched_.is_frame(ls_.next_out), fmt::format("frame_{:06d}", ls_.next_out), true);
+          snapshot_now = output(sched_.is_frame(ls_.next_out), fmt::format("frame_{:06d}", ls_.next_out), true);
           ++ls_.next_out;
-          output_now = true;
         }
-        observe(ls_.next_out >= sched_.count(), output_now, step0, t_loop);
+        observe(ls_.next_out >= sched_.count(), snapshot_now, step0, t_loop);
         if (ls_.next_out >= sched_.count()) {
           res.status = "completed";
           res.exit_code = kExitCompleted;
@@ -314,19 +316,22 @@ class TimeLoop {
     }
   }
 
-  void output(bool frame, const std::string& frame_name, bool gauges) {
+  // The gauges are measured on the solver's backend; only a frame takes a snapshot. Returns
+  // whether it took one.
+  bool output(bool frame, const std::string& frame_name, bool gauges) {
     const auto t0 = Clock::now();
     measures_.flush();
-    if (group_.size() > 1) solver_.snapshot_with_ghosts(snap_);  // the gauges' neighbours
-    else solver_.snapshot(snap_);
+    out_.add_seconds(since(t0));
+    if (gauges) out_.gauges(solver_, ls_.t);
+    if (!frame) return false;
+    const auto t1 = Clock::now();
+    solver_.snapshot(snap_);
     snap_.t = ls_.t;
     snap_.step = ls_.step;
-    out_.add_seconds(since(t0));
-    if (frame) {
-      out_.frame(snap_, frame_name);
-      ++ls_.frames;
-    }
-    if (gauges) out_.gauges(snap_);
+    out_.add_seconds(since(t1));
+    out_.frame(snap_, frame_name);
+    ++ls_.frames;
+    return true;
   }
 
   void checkpoint() {

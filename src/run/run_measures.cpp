@@ -90,13 +90,18 @@ void RunMeasures::step(Solver& solver, double t, long long step) {
   if (pending_rows_ >= kBlockRows) flush();
 }
 
-// Exact over the processes: a point's sums are one process's (the others' are zeros), a gate's
-// are integers.
-void RunMeasures::reduce(MeasureSums& s) {
-  if (group_.size() == 1) return;
-  s.points = group_.reduce(s.points, std::vector<RunGroup::Op>(s.points.size(), RunGroup::Op::sum));
-  for (int64_t& g : s.gates) g = group_.sum(g);
-  for (int64_t& p : s.parts) p = group_.sum(p);
+void RunMeasures::reduce(MeasureSums& s) { reduce_sums(group_, s); }
+
+// Exact over the processes: a point's sums are one process's (the others' are zeros), a gate's,
+// a wall part's and the totals' sums are integers, and the maxima are maxima.
+void reduce_sums(RunGroup& group, MeasureSums& s) {
+  if (group.size() == 1) return;
+  s.points = group.reduce(s.points, std::vector<RunGroup::Op>(s.points.size(), RunGroup::Op::sum));
+  for (int64_t& g : s.gates) g = group.sum(g);
+  for (int64_t& p : s.parts) p = group.sum(p);
+  for (int64_t& t : s.totals) t = group.sum(t);
+  if (!s.totals_max.empty())
+    s.totals_max = group.reduce(s.totals_max, std::vector<RunGroup::Op>(s.totals_max.size(), RunGroup::Op::max));
 }
 
 void RunMeasures::flush() {

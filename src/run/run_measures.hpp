@@ -17,6 +17,10 @@
 
 namespace gridsph {
 
+// The sums of one query, combined over the processes of a decomposed run (exactly: see
+// model/measure_query.hpp); nothing to do in a single process.
+void reduce_sums(RunGroup& group, MeasureSums& s);
+
 class RunMeasures {
  public:
   RunMeasures(const std::filesystem::path& run_dir, const CaseConfig& cfg, const SolverSetup& whole, RunGroup& group);

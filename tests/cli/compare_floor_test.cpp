@@ -247,7 +247,9 @@ TEST(CompareFloor, UlpFloorIsPositiveAndFiniteWithBandAndFiles) {
   ASSERT_EQ(r.members.size(), 2u);
   for (const auto& m : r.members) {
     EXPECT_EQ(m.status, "completed") << m.dir;
-    EXPECT_GT(m.dev.mse_xcom, 0.0) << m.dir;
+    // x_com is an exact sum (core/fluid_totals.hpp): over so short a run a member's one-ulp
+    // perturbation can move it by less than its last bit, so it may equal double's.
+    EXPECT_GE(m.dev.mse_xcom, 0.0) << m.dir;
     EXPECT_GT(m.dev.mse_ekin_rel, 0.0) << m.dir;
   }
   for (double v : {r.floor.dev.mse, r.floor.dev.mse_H, r.floor.dev.mse_ekin_rel, r.floor.dev.mse_xcom})

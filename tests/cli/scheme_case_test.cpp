@@ -23,6 +23,8 @@
 #include "core/kernel.hpp"
 #include "core/physics/kernel_list.hpp"
 #include "measure/gauges.hpp"
+#include "model/snapshot.hpp"
+#include "support/gauges_reference.hpp"
 #include "support/source_files.hpp"
 
 using gridsph::testing::source_file;
@@ -383,11 +385,13 @@ TEST(SchemeCase, GaugesUseTheRunsKernel) {
     return row[size_t(std::find(cols.begin(), cols.end(), name) - cols.begin())];
   };
   ctx.kernel = KernelKind::cubic;
-  const std::vector<double> cubic = measure_gauges(snap, spec, ctx);
+  const std::vector<double> cubic = testing::reference_gauges(snap, spec, ctx);
+  EXPECT_DOUBLE_EQ(gauge_query(spec, ctx).totals.support2, 4 * ctx.h * ctx.h);
   EXPECT_TRUE(std::isnan(col(cubic, "p_q")));
   EXPECT_TRUE(std::isnan(col(cubic, "x_front")));
   ctx.kernel = KernelKind::quintic;
-  const std::vector<double> quintic = measure_gauges(snap, spec, ctx);
+  const std::vector<double> quintic = testing::reference_gauges(snap, spec, ctx);
+  EXPECT_DOUBLE_EQ(gauge_query(spec, ctx).totals.support2, 9 * ctx.h * ctx.h);
   EXPECT_DOUBLE_EQ(col(quintic, "p_q"), 5.0);
   EXPECT_DOUBLE_EQ(col(quintic, "x_front"), 1.0 + 0.025);
 }

@@ -7,7 +7,8 @@ thread each) against a plain run of the same case:
   in every mode, 2D and 3D (the sums run in an order fixed by cell and particle, and every chunk
   of a pair loop is the same code wherever its row lies in the arrays); the requirement is RMS/dx
   <= 1e-12 in double, and the test reports both;
-- the gauges (reduced over ranks) agree to rounding;
+- the gauges (measured on each rank's backend, reduced over ranks) are bit-identical: maxima,
+  integer sums and points summed by their owner;
 - a long run with load balancing: no particle lost or duplicated by migration (every frame's id
   set and count), and still bit-identical at the end;
 - halo neighbour sets: after one step the density of every particle, a sum of W over all of its
@@ -121,7 +122,7 @@ def check_gauges_agree(a_out, b_out):
             x, y = float(ra[k]), float(rb[k])
             if x != y:
                 worst = max(worst, abs(x - y) / max(abs(x), abs(y), 1e-300))
-    assert worst <= 1e-12, f"gauges differ by {worst:.3g} (relative)"
+    assert worst == 0, f"gauges differ by {worst:.3g} (relative)"
     return worst
 
 

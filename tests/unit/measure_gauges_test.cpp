@@ -1,4 +1,6 @@
-// Dam-break gauges on synthetic lattices whose answers are known in closed form.
+// The dam-break gauges' reference (tests/support/gauges_reference.hpp, which the solver's own
+// gauges are tested against in tests/backend/gauge_measure_test.cpp) on synthetic lattices whose
+// answers are known in closed form.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +9,7 @@
 
 #include "core/kernel.hpp"
 #include "measure/gauges.hpp"
+#include "support/gauges_reference.hpp"
 
 using gridsph::GaugeContext;
 using gridsph::GaugeSpec;
@@ -83,7 +86,7 @@ TEST(MeasureGauges, FullColumn2D) {
   Snapshot s = column(2, 10, 20);  // a x 2a
   s.t = 0.5;
   const auto g = spec();
-  const auto r = gridsph::measure_gauges(s, g, context(2));
+  const auto r = gridsph::testing::reference_gauges(s, g, context(2));
   ASSERT_EQ(r.size(), gridsph::gauge_columns(g, 2).size());
   EXPECT_EQ(col(r, g, 2, "t"), 0.5);
   EXPECT_NEAR(col(r, g, 2, "T"), 0.5 * std::sqrt(2 * kG / kA), 1e-12);
@@ -103,35 +106,35 @@ TEST(MeasureGauges, ColumnBandAndCollapsedLayout) {
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 20 - i; ++j) add_particle(s, (i + 0.5) * kDx, (j + 0.5) * kDx, 0, true);
   auto g = spec();
-  auto r = gridsph::measure_gauges(s, g, context(2));
+  auto r = gridsph::testing::reference_gauges(s, g, context(2));
   EXPECT_NEAR(col(r, g, 2, "h_column"), 20 * kDx, 1e-12);
   EXPECT_NEAR(col(r, g, 2, "H"), 20 * kDx / (2 * kA), 1e-12);
   g.column_wall_x = 3 * kDx;  // band [3dx, 5dx] holds columns 3 (17 high) and 4 (16 high)
-  r = gridsph::measure_gauges(s, g, context(2));
+  r = gridsph::testing::reference_gauges(s, g, context(2));
   EXPECT_NEAR(col(r, g, 2, "h_column"), 17 * kDx, 1e-12);
   g.column_band = 0.6 * kDx;  // [3dx, 3.6dx]: column 3 only
-  r = gridsph::measure_gauges(s, g, context(2));
+  r = gridsph::testing::reference_gauges(s, g, context(2));
   EXPECT_NEAR(col(r, g, 2, "h_column"), 17 * kDx, 1e-12);
   g.column_wall_x = 3.7 * kDx;  // [3.7dx, 4.3dx]: no particle centre
-  r = gridsph::measure_gauges(s, g, context(2));
+  r = gridsph::testing::reference_gauges(s, g, context(2));
   EXPECT_EQ(col(r, g, 2, "h_column"), 0.0);
   g.column_band = 0;
   g.column_wall_x = 20 * kDx;  // nothing there
-  r = gridsph::measure_gauges(s, g, context(2));
+  r = gridsph::testing::reference_gauges(s, g, context(2));
   EXPECT_EQ(col(r, g, 2, "h_column"), 0.0);
 }
 
 TEST(MeasureGauges, StrayParticlesAreIgnored) {
   const Snapshot s = column(2, 10, 20);
   const auto g = spec();
-  const auto base = gridsph::measure_gauges(s, g, context(2));
+  const auto base = gridsph::testing::reference_gauges(s, g, context(2));
   // Insert two lone fluid droplets (fluid must come first): far ahead and high above the wall.
   Snapshot t;
   t.dim = 2;
   for (size_t i = 0; i < s.n_fluid; ++i) add_particle(t, s.pos[3 * i], s.pos[3 * i + 1], 0, true);
   add_particle(t, 0.5, 0.02, 0, true);
   add_particle(t, 0.005, 0.5, 0, true);
-  const auto r = gridsph::measure_gauges(t, g, context(2));
+  const auto r = gridsph::testing::reference_gauges(t, g, context(2));
   EXPECT_EQ(col(r, g, 2, "x_front"), col(base, g, 2, "x_front"));
   EXPECT_EQ(col(r, g, 2, "h_column"), col(base, g, 2, "h_column"));
   // ... but they are fluid mass: the centre of mass moves.
@@ -144,7 +147,7 @@ TEST(MeasureGauges, OriginTranslationInvariant) {
   Snapshot s = column(2, 10, 20);
   for (size_t i = 0; i < s.n_fluid; ++i) s.vel[3 * i] = 0.01 * double(i % 7);
   const auto c0 = context(2);
-  const auto r0 = gridsph::measure_gauges(s, g, c0);
+  const auto r0 = gridsph::testing::reference_gauges(s, g, c0);
   auto c1 = c0;
   c1.origin[0] = 123.25;
   c1.origin[1] = -47.5;
@@ -154,7 +157,7 @@ TEST(MeasureGauges, OriginTranslationInvariant) {
     t.pos[3 * i] += c1.origin[0];
     t.pos[3 * i + 1] += c1.origin[1];
   }
-  const auto r1 = gridsph::measure_gauges(t, g, c1);
+  const auto r1 = gridsph::testing::reference_gauges(t, g, c1);
   ASSERT_EQ(r0.size(), r1.size());
   for (size_t i = 0; i < r0.size(); ++i) {
     if (std::isnan(r0[i])) {
@@ -170,7 +173,7 @@ TEST(MeasureGauges, ProbeInterpolatesLinearField) {
   auto g = spec();
   g.probes = {{"sym", {0.05, 0.1, 0}}, {"off", {0.0437, 0.0713, 0}}};
   const Snapshot s = column(2, 10, 20);
-  const auto r = gridsph::measure_gauges(s, g, context(2));
+  const auto r = gridsph::testing::reference_gauges(s, g, context(2));
   for (const auto& pr : g.probes) {
     const double exact = kRho0 * kG * (2 * kA - pr.position[1]);
     const double got = col(r, g, 2, "p_" + pr.name);
@@ -199,7 +202,7 @@ TEST(MeasureGauges, KineticEnergyAndCentreOfMassExact) {
   add_particle(s, 5, 5, 0, false);
   s.vel[3 * 50] = 100;  // a moving boundary particle is no fluid energy
   const auto g = spec();
-  const auto r = gridsph::measure_gauges(s, g, c);
+  const auto r = gridsph::testing::reference_gauges(s, g, c);
   EXPECT_NEAR(col(r, g, 2, "E_kin"), ekin, 1e-12 * ekin);
   EXPECT_NEAR(col(r, g, 2, "x_com"), sx / 50, 1e-14);
   EXPECT_NEAR(col(r, g, 2, "y_com"), sy / 50, 1e-14);
@@ -210,7 +213,7 @@ TEST(MeasureGauges, Column3D) {
   auto g = spec();
   g.a = 0.05;
   g.probes = {{"mid", {0.02, 0.02, 0.04}}};
-  const auto r = gridsph::measure_gauges(s, g, context(3));
+  const auto r = gridsph::testing::reference_gauges(s, g, context(3));
   ASSERT_EQ(r.size(), gridsph::gauge_columns(g, 3).size());
   EXPECT_NEAR(col(r, g, 3, "x_front"), 0.05, 1e-12);
   EXPECT_NEAR(col(r, g, 3, "h_column"), 0.1, 1e-12);
@@ -226,7 +229,7 @@ TEST(MeasureGauges, NoFluidAndNoScale) {
   Snapshot s;
   add_particle(s, 0, 0, 0, false);
   GaugeSpec g;  // a = 0: no Z, H, T
-  const auto r = gridsph::measure_gauges(s, g, context(2));
+  const auto r = gridsph::testing::reference_gauges(s, g, context(2));
   EXPECT_TRUE(std::isnan(col(r, g, 2, "T")));
   EXPECT_TRUE(std::isnan(col(r, g, 2, "x_front")));
   EXPECT_TRUE(std::isnan(col(r, g, 2, "Z")));
@@ -255,7 +258,7 @@ TEST(MeasureGauges, HashMatchesBruteForce) {
     GaugeSpec g;
     g.front_min_neighbours = dim == 3 ? 45 : 6;
     g.probes = {{"q", {0.01, -0.02, 0.03}}};
-    const auto r = gridsph::measure_gauges(s, g, c);
+    const auto r = gridsph::testing::reference_gauges(s, g, c);
 
     const double s2 = 4 * c.h * c.h;
     double front = -1e300, num = 0, den = 0;
