@@ -7,7 +7,7 @@
 # alternates over REPEAT pairs and the medians are reported.
 #
 # usage: bench/measure_cost.sh            env: GRIDSPH_BIN (build/gridsph), GRIDSPH_EMULATED_BIN,
-#        N (100000), STEPS (200), EMU_STEPS (10), THREADS (all cores), REPEAT (3)
+#        N (100000), STEPS (200), EMU_STEPS (10), THREADS (all cores), REPEAT (3), EMU_PROTECT (0)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${GRIDSPH_BIN:-$here/build/gridsph}"
@@ -23,7 +23,8 @@ trap 'rm -rf "$tmp"' EXIT
 # dx for about n particles: the default case has 2048 fluid particles at a/32 (and 1362 boundary
 # ones); the fluid goes as 1/dx^2, the boundary as 1/dx, so the fluid is about 0.9 n at 10^5
 dx=$(awk -v n="$n" 'BEGIN { printf "%.10g", 0.05715 / (32 * sqrt(0.9 * n / 2048)) }')
-cp "$here/cases/dam_break_2d.toml" "$tmp/plain.toml"
+# the case without its own measure (the column gauge, the last table of the file)
+sed '/^\[\[measure\./,$d' "$here/cases/dam_break_2d.toml" > "$tmp/plain.toml"
 { cat "$tmp/plain.toml"; cat <<'TOML'
 
 [[measure.point]]
@@ -87,6 +88,11 @@ echo "dam break at dx = $dx m: $particles"
 printf "%-28s %12s %12s %11s %11s\n" "backend" "s/step" "s/step meas" "difference" "measure"
 bench_one "cpu ($(nproc) cores)" "$bin" "$steps"
 if [ -x "$emu" ]; then
+  # Without the emulator's host-access protection (GRIDSPH_EMU_PROTECT=0): with it, every copy,
+  # fill and launch opens and closes the pages of every device allocation (mprotect, several
+  # microseconds apiece), a checking cost that scales with the number of operations, not with the
+  # work a device would do. EMU_PROTECT=1 measures with it.
+  export GRIDSPH_EMU_PROTECT="${EMU_PROTECT:-0}"
   bench_one "cuda (emulated device)" "$emu" "$emu_steps" --backend cuda
 else
   echo "cuda: no emulated device program ($emu)"

@@ -41,19 +41,12 @@ WINDOW = 1.0
 
 
 def read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    header = [h.strip() for h in rows[0]]
-    cols = {h: [] for h in header}
-    for r in rows[1:]:
-        if len(r) != len(header):
-            continue
-        for h, v in zip(header, r):
-            try:
-                cols[h].append(float(v))
-            except ValueError:
-                cols[h].append(math.nan)
-    return cols
+    """The columns of a CSV by name (plot_measures.read_table's reading: NaN where not a number)."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from plot_measures import read_table
+
+    header, cols = read_table(path)
+    return dict(zip(header, cols))
 
 
 def dry_is_zero(values):

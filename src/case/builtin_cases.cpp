@@ -77,6 +77,14 @@ column_wall_x = 0.0    # x of the wall behind the column
 # Pressure at the foot of the far wall, where the surge hits: x = 4a - 1.5 dx, y = 1.5 dx.
 name = "wall"          # column p_wall in gauges.csv
 position = [0.22592109375, 0.00267890625]
+
+[[measure.elevation]]
+# The residual column as a wave gauge reads it (measure/column.csv): the free surface over
+# x = dx, inside the column band of [gauges], where the kernel sum falls through 0.5. gauges.csv
+# keeps the paper's h_column (the highest non-stray particle in the band, + dx/2), which compare
+# and the paper's figures use.
+name = "column"
+at = [[0.0017859375]]
 )GRIDSPH_CASE";
 }
 

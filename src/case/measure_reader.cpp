@@ -97,13 +97,14 @@ std::vector<std::string> reference_columns(const View& v, const std::string& ref
   const toml::array* a = node->as_array();
   if (!a || a->empty()) v.fail(k, "must be a non-empty array of the reference file's column names");
   const std::vector<std::string> header = csv_header(reference);
+  const auto after_t = header.begin() + (header.empty() ? 0 : 1);  // the first column is t
   for (const toml::node& e : *a) {
     const auto* s = e.as_string();
     if (!s) v.fail(k, "must contain column names (strings) only");
     const std::string col = s->get();
-    if (std::find(header.begin() + (header.empty() ? 0 : 1), header.end(), col) == header.end())
+    if (std::find(after_t, header.end(), col) == header.end())
       v.fail(k, fmt::format("names \"{}\", which is not a column of {} (its columns after t: {})", col, reference,
-                            fmt::join(header.begin() + (header.empty() ? 0 : 1), header.end(), ", ")));
+                            fmt::join(after_t, header.end(), ", ")));
     out.push_back(col);
   }
   return out;

@@ -467,7 +467,7 @@ def test_measures_are_bit_identical_on_1_2_and_3_ranks():
     steps = ["--max-steps", "3000", "-p", "grid"]
     ref = run_case(0, os.path.join(TMP, "meas_1"), [case] + steps)
     names = sorted(os.listdir(os.path.join(ref, "measure")))
-    assert names == ["far_wall.csv", "floor.csv", "level.csv", "line.csv", "q.csv", "sensor.csv"], names
+    assert names == ["column.csv", "far_wall.csv", "floor.csv", "level.csv", "line.csv", "q.csv", "sensor.csv"], names
     q = list(csv.reader(open(os.path.join(ref, "measure", "q.csv"))))
     assert len(q) == 3001 and max(float(r[2]) for r in q[1:]) > 0, "the surge should pass the gate"
     for ranks in (2, 3):
