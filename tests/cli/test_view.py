@@ -439,11 +439,13 @@ def test_keys_pause_step_screenshot_quit():
             key("space")  # the run stops at its next step and says so
             n = wait_for(lambda: paused_steps(), 60, "the pause")[-1]
 
+            def pictures():  # a screenshot is written to NAME.tmp and renamed: only whole ones
+                return {f for f in os.listdir(shots) if not f.endswith(".tmp")} if os.path.isdir(shots) else set()
+
             def shot():
-                before = set(os.listdir(shots)) if os.path.isdir(shots) else set()
+                before = pictures()
                 key("p")
-                new = wait_for(lambda: set(os.listdir(shots)) - before if os.path.isdir(shots) else None,
-                               60, "a screenshot")
+                new = wait_for(lambda: pictures() - before or None, 60, "a screenshot")
                 return sorted(new)[0]
 
             step = lambda name: int(name.split("_")[-1].split(".")[0])
