@@ -126,7 +126,28 @@ if(GRIDSPH_MPI)
   target_compile_definitions(gridsph_mpi PUBLIC GRIDSPH_HAVE_MPI=1)
   gridsph_warnings(gridsph_mpi)
 endif()
+# HDF5 frames ([output] format = "hdf5", io/vtkhdf_writer.hpp): Debian's libhdf5-openmpi-dev, so
+# that the processes of a decomposed run write one file together; a serial HDF5 otherwise.
+if(GRIDSPH_MPI)
+  pkg_check_modules(HDF5 QUIET IMPORTED_TARGET hdf5-openmpi)
+endif()
+if(NOT HDF5_FOUND)
+  pkg_check_modules(HDF5 QUIET IMPORTED_TARGET hdf5-serial)
+endif()
+if(NOT HDF5_FOUND)  # the MPI build of HDF5 also writes files from one process
+  pkg_check_modules(HDF5 QUIET IMPORTED_TARGET hdf5-openmpi)
+endif()
+option(GRIDSPH_HDF5 "Write HDF5 (VTKHDF) frames (needs libhdf5-openmpi-dev or libhdf5-dev)" ${HDF5_FOUND})
+if(GRIDSPH_HDF5)
+  if(NOT HDF5_FOUND)
+    message(FATAL_ERROR "GRIDSPH_HDF5 is on but no HDF5 was found (apt-get install libhdf5-openmpi-dev)")
+  endif()
+  target_link_libraries(gridsph_lib PRIVATE PkgConfig::HDF5)
+  set_source_files_properties(src/io/vtkhdf_writer.cpp src/io/vtkhdf_reader.cpp
+                              PROPERTIES COMPILE_DEFINITIONS GRIDSPH_HAVE_HDF5=1)
+endif()
 message(STATUS "gridsph: MPI (GRIDSPH_MPI) ${GRIDSPH_MPI}")
+message(STATUS "gridsph: HDF5 frames (GRIDSPH_HDF5) ${GRIDSPH_HDF5} ${HDF5_MODULE_NAME}")
 message(STATUS "gridsph: live view (GRIDSPH_VIEW) ${GRIDSPH_VIEW}")
 
 # ---- program --------------------------------------------------------------------------------

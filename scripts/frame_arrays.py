@@ -3,6 +3,7 @@ arrays, and the frames of a run's frames.pvd with their times. Shared by the scr
 measure frames (plot_frame.py, spheric2.py, still_water_walls.py) and the tests that check them.
 Needs Debian's python3-vtk9 (/usr/bin/python3).
 """
+import json
 import os
 import xml.etree.ElementTree as ET
 
@@ -11,8 +12,12 @@ from vtk.util.numpy_support import vtk_to_numpy
 
 
 def read_frame(path):
-    """{"Points": (n, 3) positions, name: array for each point array} of a .vtp (or a .pvtp)."""
-    reader = vtk.vtkXMLPolyDataReader() if path.endswith(".vtp") else vtk.vtkXMLPPolyDataReader()
+    """{"Points": (n, 3) positions, name: array for each point array} of a .vtp, a .pvtp or a
+    .vtkhdf frame (read by VTK's vtkHDFReader, as ParaView reads it)."""
+    if path.endswith(".vtkhdf"):
+        reader = vtk.vtkHDFReader()
+    else:
+        reader = vtk.vtkXMLPolyDataReader() if path.endswith(".vtp") else vtk.vtkXMLPPolyDataReader()
     reader.SetFileName(path)
     reader.Update()
     poly = reader.GetOutput()
@@ -26,7 +31,12 @@ def read_frame(path):
 
 
 def run_frames(run):
-    """[(t, path)] of the frames a run's frames.pvd lists, in time order."""
+    """[(t, path)] of the frames a run's frames.pvd (or, for HDF5 frames, its
+    frames.vtkhdf.series) lists, in time order."""
+    series = os.path.join(run, "frames.vtkhdf.series")
+    if os.path.exists(series) and not os.path.exists(os.path.join(run, "frames.pvd")):
+        with open(series) as f:
+            return sorted((e["time"], os.path.join(run, e["name"])) for e in json.load(f)["files"])
     root = ET.parse(os.path.join(run, "frames.pvd")).getroot()
     sets = [(float(d.get("timestep")), os.path.join(run, d.get("file"))) for d in root.iter("DataSet")]
     return sorted(sets)

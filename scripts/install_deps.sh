@@ -4,12 +4,13 @@
 #                                            (the quick start): compilers, its libraries, the
 #                                            live view (GLFW, libepoxy, Dear ImGui, stb, Mesa's
 #                                            EGL and software renderer for headless screenshots),
-#                                            MPI, matplotlib for `gridsph compare`'s figures, and
-#                                            ccache (scripts/build.sh uses it for every build)
+#                                            MPI and parallel HDF5 (HDF5 frames), matplotlib for
+#                                            `gridsph compare`'s figures, and ccache
+#                                            (scripts/build.sh uses it for every build)
 #   bash scripts/install_deps.sh             all of the above, and what the tests and benchmarks
 #                                            add: GoogleTest, Google Benchmark, python3-vtk9 (read
-#                                            output back as ParaView would), Xvfb and xdotool (the
-#                                            windowed view's tests)
+#                                            output back as ParaView would), hdf5-tools (h5dump),
+#                                            Xvfb and xdotool (the windowed view's tests)
 # Runs apt-get as root, or through sudo for a normal user; installs only what is missing, so a
 # second call costs a second. CUDA is optional: when nvcc is present (it is not a Debian package
 # here), the CUDA backend can be built too (scripts/build.sh says when it is).
@@ -17,10 +18,10 @@ set -euo pipefail
 program=(cmake ninja-build g++ pkg-config
          libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
          libglfw3-dev libepoxy-dev libimgui-dev libstb-dev libegl-dev libgl1-mesa-dri libegl-mesa0
-         libopenmpi-dev openmpi-bin
+         libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
          python3-matplotlib ccache)
 tests=(libgtest-dev libgmock-dev libbenchmark-dev
-       python3-vtk9 xvfb xauth xdotool)
+       python3-vtk9 hdf5-tools xvfb xauth xdotool)
 case "${1:-}" in
   --program) pkgs=("${program[@]}") ;;
   "") pkgs=("${program[@]}" "${tests[@]}") ;;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # AddressSanitizer + UndefinedBehaviorSanitizer over the emulated CUDA device's tests and the
 # short tests of both backends (CI runs it after scripts/test.sh). Builds ./build-sanitize
-# (-O1 -g1, GRIDSPH_SANITIZE=ON) without the nvcc backend, the view, MPI or the benchmarks, and
+# (-O1 -g1, GRIDSPH_SANITIZE=ON) without the nvcc backend, the view, MPI, HDF5 or the benchmarks, and
 # runs the subset below; extra arguments go to ctest (e.g. -R CudaEmu). The build is most of its
 # time (about 15 CPU minutes), the tests about 8 CPU minutes. Any report fails the run.
 #
@@ -31,7 +31,7 @@ if command -v ccache >/dev/null 2>&1; then
 fi
 t0=$(date +%s)
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-  -DGRIDSPH_SANITIZE=ON -DGRIDSPH_CUDA=OFF -DGRIDSPH_VIEW=OFF -DGRIDSPH_MPI=OFF -DGRIDSPH_BENCH=OFF \
+  -DGRIDSPH_SANITIZE=ON -DGRIDSPH_CUDA=OFF -DGRIDSPH_VIEW=OFF -DGRIDSPH_MPI=OFF -DGRIDSPH_HDF5=OFF -DGRIDSPH_BENCH=OFF \
   "${launcher[@]}" >/dev/null
 # Only the test programs (the CLI tests need the program too: a dependency of gridsph_tests).
 cmake --build build-sanitize -j "$(nproc)" --target gridsph_tests gridsph_tests_emu gridsph_emu_runtime_tests

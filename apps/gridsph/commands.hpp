@@ -16,6 +16,7 @@ void add_compare_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_view_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
 
 // What --view and `gridsph view` say in a build without the view.
 inline constexpr const char* kNoViewMessage =

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   app::add_bench_command(app);
   app::add_view_command(app);
   app::add_plot_command(app);
+  app::add_convert_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,7 @@
 // Validation of a parsed case table, section by section, into a CaseConfig.
 #include "case/case_reader.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "case/case_geometry.hpp"
 #include "case/case_limits.hpp"
@@ -114,6 +116,34 @@ void read_run(const View& s, const SchemeSpec& scheme, RunSpec& r) {
   s.check(r.threads >= 0 && r.threads <= 4096, "threads", "must be in [0, 4096] (0: all cores)");
   r.max_lost_fraction = s.number("max_lost_fraction", r.max_lost_fraction);
   s.check(r.max_lost_fraction >= 0 && r.max_lost_fraction <= 1, "max_lost_fraction", "must be in [0, 1]");
+}
+
+void read_output(const View& s, OutputSpec& o) {
+  o.format = s.string("format", o.format);
+  s.check(o.format == "vtp" || o.format == "hdf5", "format", "must be \"vtp\" or \"hdf5\"");
+  if (const toml::node* n = s.node("fields")) {
+    const toml::array* a = n->as_array();
+    if (!a) s.fail("fields", "must be an array of field names");
+    std::vector<std::string> fields;
+    for (const toml::node& e : *a) {
+      const auto* v = e.as_string();
+      const auto& names = output_field_names();
+      if (!v || std::find(names.begin(), names.end(), v->get()) == names.end())
+        s.fail("fields", fmt::format("must name fields out of {}", fmt::join(names, ", ")));
+      if (std::find(fields.begin(), fields.end(), v->get()) != fields.end())
+        s.fail("fields", fmt::format("names \"{}\" twice", v->get()));
+      fields.push_back(v->get());
+    }
+    o.fields = fields;
+  }
+  o.position = s.string("position", o.position);
+  s.check(o.position == "double" || o.position == "float" || o.position == "exact", "position",
+          "must be \"double\", \"float\" or \"exact\"");
+  o.compression = s.integer("compression", o.compression);
+  s.check(o.compression >= 0 && o.compression <= 9, "compression", "must be in [0, 9] (a deflate level; 0: none)");
+  const bool hdf5_only = s.has("fields") || s.has("position") || s.has("compression");
+  s.check(o.format == "hdf5" || !hdf5_only, "format",
+          "must be \"hdf5\" for fields, position or compression (vtp frames hold every field in double)");
 }
 
 void read_gauges(const TomlContext& ctx, const toml::table& root, CaseConfig& c) {
@@ -242,6 +272,7 @@ CaseConfig validate(const toml::table& root, const TomlContext& ctx) {
   read_physics(View(ctx, section(root, "physics"), "physics"), c);
   read_time(View(ctx, section(root, "time"), "time"), c.time);
   read_run(View(ctx, section(root, "run"), "run"), c.scheme, c.run);
+  read_output(View(ctx, section(root, "output"), "output"), c.output);
   read_gauges(ctx, root, c);
   read_measures(ctx, root, c);
   check_geometry(ctx, root, c);

@@ -20,6 +20,7 @@ const std::vector<SchemaSection>& case_schema() {
       {"scheme", false, scheme_key_table().schema_keys()},  // from its descriptor (case/scheme_keys.cpp)
       {"time", false, {"t_end", "courant", "dt", "output_interval", "frame_every", "checkpoint_interval"}},
       {"run", false, {"precision", "backend", "threads", "max_lost_fraction"}},
+      {"output", false, {"format", "fields", "position", "compression"}},
       {"gauges", false, {"a", "front_min_neighbours", "column_band", "column_wall_x", "probe"}},
       {"gauges.probe", true, {"name", "position"}},
       {"measure", false, {"point", "elevation", "flow", "force"}},

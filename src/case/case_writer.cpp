@@ -1,6 +1,7 @@
 // write_case_toml: the resolved case, every value explicit, so a run's output folder records
 // exactly what was simulated (defaults and --set overrides included).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "case/case_reader.hpp"
 #include "case/measure_reader.hpp"
@@ -58,6 +59,12 @@ std::string write_case_toml(const CaseConfig& c) {
       num(t.t_end), num(t.courant), num(t.dt), num(t.output_interval), t.frame_every, num(t.checkpoint_interval));
   s += fmt::format("\n[run]\nprecision = {}\nbackend = {}\nthreads = {}\nmax_lost_fraction = {}\n",
                    toml_quote(c.run.precision), toml_quote(c.run.backend), c.run.threads, num(c.run.max_lost_fraction));
+  std::vector<std::string> fields;
+  for (const std::string& f : c.output.fields) fields.push_back(toml_quote(f));
+  s += fmt::format("\n[output]\nformat = {}\n", toml_quote(c.output.format));
+  if (c.output.format == "hdf5")
+    s += fmt::format("fields = [{}]\nposition = {}\ncompression = {}\n", fmt::join(fields, ", "),
+                     toml_quote(c.output.position), c.output.compression);
   const GaugeSpec& g = c.gauges;
   s += fmt::format("\n[gauges]\na = {}\nfront_min_neighbours = {}\ncolumn_band = {}\ncolumn_wall_x = {}\n",
                    num(g.a), num(g.front_min_neighbours), num(g.column_band), num(g.column_wall_x));

@@ -85,6 +85,20 @@ struct TimeSpec {
   double checkpoint_interval = 0;  // > 0: also write a checkpoint every interval of simulated time
 };
 
+// [output]: how particle frames are written (io/vtk_writer.hpp, io/vtkhdf_writer.hpp).
+struct OutputSpec {
+  std::string format = "vtp";  // vtp: VTK XML PolyData, one file per process | hdf5: one VTKHDF file per frame
+  // The point arrays of an hdf5 frame, in this order (vtp frames always hold all of them).
+  std::vector<std::string> fields = {"velocity", "speed", "density", "pressure", "type", "id"};
+  std::string position = "double";  // hdf5 Points: double | float | exact (double, plus the grid modes' cell and offset)
+  int compression = 0;              // hdf5: deflate level 0-9 (0: none)
+};
+// Every field an hdf5 frame can hold.
+inline const std::vector<std::string>& output_field_names() {
+  static const std::vector<std::string> names = {"velocity", "speed", "density", "pressure", "type", "id"};
+  return names;
+}
+
 struct RunSpec {
   std::string precision = "double";  // double | single | grid | gridf
   std::string backend = "cpu";       // cpu | cuda
@@ -110,6 +124,7 @@ struct CaseConfig {
   SchemeSpec scheme;
   TimeSpec time;
   RunSpec run;
+  OutputSpec output;
   GaugeSpec gauges;
   MeasureSpecs measures;  // [[measure.*]]
 };

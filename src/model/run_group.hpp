@@ -31,6 +31,9 @@ class RunGroup {
   virtual std::vector<double> reduce(const std::vector<double>& mine, const std::vector<Op>& ops) = 0;
   // Every process's bytes, in rank order, on the root; empty elsewhere.
   virtual std::vector<std::string> gather(const std::string& mine) = 0;
+  // The MPI communicator of the processes (a const MPI_Comm*, for parallel HDF5 files written
+  // together), or null for a single process.
+  virtual const void* mpi_comm() const = 0;
 
   // ---- the decomposition -------------------------------------------------------------------
   // This process's part of the whole run's setup (the whole of it for a single process).
@@ -53,6 +56,7 @@ class SingleProcess final : public RunGroup {
   void barrier() override {}
   std::vector<double> reduce(const std::vector<double>& mine, const std::vector<Op>&) override { return mine; }
   std::vector<std::string> gather(const std::string& mine) override { return {mine}; }
+  const void* mpi_comm() const override { return nullptr; }
   SolverSetup local_setup(const SolverSetup& whole) override { return whole; }
   ParticleExchange* exchange() override { return nullptr; }
   void maybe_rebalance(Solver&, long long) override {}

@@ -19,6 +19,13 @@ struct Snapshot {
   std::vector<double> p;              // [Pa]; boundary particles carry 0
   std::vector<uint32_t> id;           // stable id: fluid 0..n_fluid-1 in input order, boundary after
   std::vector<uint8_t> type;          // 0 fluid, 1 boundary
+  // The grid modes' own positions, which pos rounds: per particle its cell index (3, unused axes
+  // 0) and its float offset from the cell's lower corner; pos = grid_origin + cell * cell_size +
+  // offset, each axis in double. Empty in the modes that store absolute positions.
+  std::vector<int32_t> cell;
+  std::vector<float> offset;
+  double grid_origin[3] = {0, 0, 0};
+  double cell_size = 0;
   size_t size() const { return n_fluid + n_boundary; }  // the particles this process owns
 };
 

@@ -25,6 +25,7 @@ class Comm {
   int rank() const { return rank_; }
   int size() const { return size_; }
   MPI_Comm raw() const { return c_; }
+  const MPI_Comm* handle() const { return &c_; }  // for libraries that take the communicator (HDF5)
 
   bool any(bool mine) const;
   long long sum(long long mine) const;

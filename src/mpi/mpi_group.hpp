@@ -28,6 +28,7 @@ class MpiGroup final : public RunGroup {
   bool any(bool mine) override { return comm_.any(mine); }
   long long sum(long long mine) override { return comm_.sum(mine); }
   void barrier() override { comm_.barrier(); }
+  const void* mpi_comm() const override { return comm_.handle(); }
   std::vector<double> reduce(const std::vector<double>& mine, const std::vector<Op>& ops) override;
   std::vector<std::string> gather(const std::string& mine) override { return comm_.gather(mine); }
 

@@ -188,9 +188,25 @@ struct HostParticles {
     out.p.assign(all, 0.0);
     out.id.resize(all);
     out.type.assign(all, 0);
+    if constexpr (P::cell_relative) {
+      out.cell.assign(3 * all, 0);
+      out.offset.assign(3 * all, 0.0f);
+      for (int d = 0; d < D; ++d) out.grid_origin[d] = g.origin[d];
+      out.cell_size = g.cell_size;
+    } else {
+      out.cell.clear();
+      out.offset.clear();
+    }
+    auto put_exact = [&](size_t k, const typename P::template Pos<D>& pos) {
+      if constexpr (P::cell_relative) {
+        for (int d = 0; d < D; ++d) out.cell[3 * k + d] = pos.c[d], out.offset[3 * k + d] = pos.o[d];
+      }
+    };
     // own particles inside the domain on a periodic axis
     auto put_fluid = [&](size_t k, int32_t i) {
-      const auto xd = P::to_double(wrapped(P::template load<D>(fv.x, fv.cell, i), g), g);
+      const auto pos = wrapped(P::template load<D>(fv.x, fv.cell, i), g);
+      put_exact(k, pos);
+      const auto xd = P::to_double(pos, g);
       for (int d = 0; d < D; ++d) {
         out.pos[3 * k + d] = xd[d];
         out.vel[3 * k + d] = double(fv.v[d][i]);
@@ -202,7 +218,9 @@ struct HostParticles {
     for (size_t k = 0; k < n; ++k) put_fluid(k, fluid[k]);
     for (size_t k = 0; k < m; ++k) {
       const int32_t i = boundary[k];
-      const auto xd = P::to_double(P::template load<D>(bv.x, bv.cell, i), g);
+      const auto pos = P::template load<D>(bv.x, bv.cell, i);
+      put_exact(n + k, pos);
+      const auto xd = P::to_double(pos, g);
       for (int d = 0; d < D; ++d) out.pos[3 * (n + k) + d] = xd[d];
       if (walls_have_state) {  // else rho0 and 0, as the paper's walls have always been written
         out.rho[n + k] = double(bv.rho[i]);

@@ -18,6 +18,7 @@
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
 #include "io/vtk_writer.hpp"
+#include "io/vtkhdf_writer.hpp"
 #include "measure/gauges.hpp"
 #include "model/run_group.hpp"
 #include "model/run_observer.hpp"
@@ -71,7 +72,18 @@ class RunOutputs {
         ctx_(make_gauge_context(cfg, setup)),
         gauge_query_(gauge_query(cfg.gauges, ctx_)),
         columns_(gauge_columns(cfg.gauges, cfg.dim)),
-        pvd_((dir / "frames.pvd").string()) {}
+        pvd_((dir / "frames.pvd").string()),
+        series_((dir / "frames.vtkhdf.series").string()),
+        hdf5_{cfg.output.fields, cfg.output.position, cfg.output.compression} {
+    if (cfg.output.format != "hdf5") return;
+    if (!hdf5_frames_available())
+      throw InputError(cfg.source, 0, "output.format", "\"hdf5\"",
+                       "this build has no HDF5: install libhdf5-openmpi-dev and rebuild, or write vtp frames");
+    if (group.size() > 1 && !hdf5_frames_parallel())
+      throw InputError(cfg.source, 0, "output.format", "\"hdf5\"",
+                       "this build's HDF5 is serial, so the processes cannot write one file together: build "
+                       "with libhdf5-openmpi-dev, or write vtp frames");
+  }
 
   void start_new() {
     if (!group_.root()) return;
@@ -88,12 +100,20 @@ class RunOutputs {
       pvd_ = PvdWriter::load(pvd_.path());
       pvd_.truncate_after(last_out);
     }
+    series_.load_until(last_out);
   }
   // A frame of the snapshot (already taken) as frames/<name>.vtp, or in a decomposed run as the
-  // pieces frames/<name>_p<rank>.vtp listed by frames/<name>.pvtp.
+  // pieces frames/<name>_p<rank>.vtp listed by frames/<name>.pvtp; with [output] format = "hdf5"
+  // as frames/<name>.vtkhdf, listed by frames.vtkhdf.series.
   void frame(const Snapshot& snap, const std::string& name) {
     const auto t0 = Clock::now();
-    if (group_.size() == 1) {
+    if (cfg_.output.format == "hdf5") {  // one file, written by every process together
+      write_vtkhdf((dir_ / "frames" / (name + ".vtkhdf")).string(), snap, hdf5_, group_.mpi_comm());
+      if (group_.root()) {
+        series_.add(snap.t, "frames/" + name + ".vtkhdf");
+        series_.write();
+      }
+    } else if (group_.size() == 1) {
       write_vtp((dir_ / "frames" / (name + ".vtp")).string(), snap);
       pvd_.add(snap.t, "frames/" + name + ".vtp");
       pvd_.write();
@@ -145,6 +165,8 @@ class RunOutputs {
   std::vector<std::string> columns_;
   CsvWriter gauges_, lost_;
   PvdWriter pvd_;
+  VtkHdfSeries series_;
+  VtkHdfOptions hdf5_;
   double seconds_ = 0;
 };
 

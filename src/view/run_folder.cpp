@@ -7,7 +7,7 @@
 
 #include "case/case_reader.hpp"
 #include "case/input_error.hpp"
-#include "view/vtp_reader.hpp"
+#include "io/frame_files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,20 +21,14 @@ std::string mode_dir(const fs::path& cmp, const std::string& mode) {
   return {};
 }
 
+// The frame list, or none while it is being rewritten (it is replaced atomically, so only a
+// foreign file fails).
 std::vector<PvdWriter::Frame> read_frames(const std::string& dir) {
-  const fs::path pvd = fs::path(dir) / "frames.pvd";
-  if (!fs::exists(pvd)) return {};
-  std::vector<PvdWriter::Frame> out;
   try {
-    const PvdWriter w = PvdWriter::load(pvd.string());
-    for (auto f : w.frames()) {
-      f.file = (fs::path(dir) / f.file).string();
-      out.push_back(f);
-    }
+    return run_frame_list(dir);
   } catch (const std::runtime_error&) {
-    return {};  // being rewritten (it is replaced atomically, so only a foreign file fails)
+    return {};
   }
-  return out;
 }
 
 }  // namespace
@@ -105,12 +99,12 @@ size_t RunFolder::nearest(double t) const {
 
 ViewFrame RunFolder::load(size_t i) const {
   ViewFrame vf;
-  vf.snap = read_vtp(frames.at(i).file, dim);
+  vf.snap = read_frame(frames.at(i).file, dim);
   vf.snap.t = frames[i].time;
   const double t = frames[i].time, tol = 1e-9 * std::max(1.0, std::abs(t));
   for (const auto& rf : ref_frames) {
     if (std::abs(rf.time - t) > tol) continue;
-    const Snapshot ref = read_vtp(rf.file, dim);
+    const Snapshot ref = read_frame(rf.file, dim);
     std::vector<long long> at;  // id -> index in ref
     for (size_t k = 0; k < ref.size(); ++k) {
       if (ref.id[k] >= at.size()) at.resize(size_t(ref.id[k]) + 1, -1);

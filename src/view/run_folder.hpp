@@ -1,7 +1,8 @@
 #pragma once
 // The frames of a run folder (gridsph run) or of a compare folder (gridsph compare: compare.csv
 // and one run folder per mode, double/, grid/, ...), for the replay. A folder whose run is still
-// going is read as far as its frames.pvd goes; reload() picks up the frames written since.
+// going is read as far as its frames.pvd (or, for HDF5 frames, frames.vtkhdf.series) goes;
+// reload() picks up the frames written since.
 #include <string>
 #include <vector>
 
@@ -20,7 +21,7 @@ struct RunFolder {
   std::string reference_dir;                 // compare folders: double's run folder
   std::vector<PvdWriter::Frame> ref_frames;
 
-  // Re-reads frames.pvd (and the reference's); true when the list changed.
+  // Re-reads the frame list (and the reference's); true when it changed.
   bool reload();
   // Index of the frame nearest to time t.
   size_t nearest(double t) const;

@@ -207,6 +207,24 @@ def test_headless_screenshot_shows_particles_and_matches_the_window():
     assert differ == 0, f"{differ:.5f} of the pixels differ between the headless and the windowed picture"
 
 
+def test_replay_of_hdf5_frames_draws_what_vtp_frames_draw():
+    """gridsph view reads a run's HDF5 frames (frames.vtkhdf.series, [output] format = "hdf5") and
+    draws the very pixels it draws from the same run's vtp frames."""
+    fail_if_no_view()
+    shots = {}
+    for fmt in ("vtp", "hdf5"):
+        out = os.path.join(TMP, f"format_{fmt}")
+        assert run(["run", "--out", out, "--set", f"output.format={fmt}"] + SHORT).returncode == 0
+        shots[fmt] = os.path.join(TMP, f"format_{fmt}.png")
+        r = run(["view", out, "--screenshot", shots[fmt], "--time", "0.03", "--color", "pressure"],
+                env=no_display_env())
+        assert r.returncode == 0, (fmt, r.returncode, r.stderr)
+    a, b = read_png(shots["vtp"]), read_png(shots["hdf5"])
+    wp = a.shape[1] - PANEL
+    assert coloured(a[:, :wp]).mean() > 0.01, "no particles drawn"
+    assert (a[:, :wp] == b[:, :wp]).all(), "the HDF5 frames are drawn differently"
+
+
 def test_live_view_screenshot_shows_the_water_column():
     fail_if_no_view()
     out = os.path.join(TMP, "live")

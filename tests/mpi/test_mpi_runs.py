@@ -84,7 +84,10 @@ def last_frame(out):
 
 
 def load(path):
-    r = vtk.vtkXMLPPolyDataReader() if path.endswith(".pvtp") else vtk.vtkXMLPolyDataReader()
+    if path.endswith(".vtkhdf"):
+        r = vtk.vtkHDFReader()
+    else:
+        r = vtk.vtkXMLPPolyDataReader() if path.endswith(".pvtp") else vtk.vtkXMLPolyDataReader()
     r.SetFileName(path)
     r.Update()
     o = r.GetOutput()
@@ -188,6 +191,33 @@ def test_long_run_with_rebalancing_conserves_particles():
     assert all((a[k] == b[k]).all() for k in ("pos", "vel", "rho")), "the last frames differ"
     check_gauges_agree(ref, out)
     print(f"  3 ranks to t = 0.08 s: {par['rebalances']} rebalances, {par['decomposition']}")
+
+
+def test_hdf5_frames_are_one_file_on_1_and_3_ranks():
+    """[output] format = "hdf5": the processes write each frame into one file together (parallel
+    HDF5, one piece each); vtkHDFReader reads every particle, and by id the positions, velocities
+    and densities equal the single process's."""
+    extra = ["-p", "grid", "--t-end", "0.02", "--set", "output.format=hdf5", "--set", "output.position=exact"]
+    ref = run_case(0, os.path.join(TMP, "h5_s"), extra)
+    names = sorted(os.listdir(os.path.join(ref, "frames")))
+    assert names and all(n.endswith(".vtkhdf") for n in names), names
+    for n, level in ((1, 3), (3, 3), (3, 0)):  # deflated: collective writes; plain: independent ones
+        out = run_case(n, os.path.join(TMP, f"h5_p{n}_{level}"), extra + ["--set", f"output.compression={level}"])
+        assert sorted(os.listdir(os.path.join(out, "frames"))) == names, f"{n} ranks: one file per frame"
+        with open(os.path.join(ref, "frames.vtkhdf.series")) as f, open(os.path.join(out, "frames.vtkhdf.series")) as g:
+            assert json.load(f) == json.load(g)
+        for name in names:
+            a, b = load(os.path.join(ref, "frames", name)), load(os.path.join(out, "frames", name))
+            assert a["n"] == b["n"] and (a["id"] == b["id"]).all(), (n, level, name, a["n"], b["n"])
+            assert all((a[k] == b[k]).all() for k in ("pos", "vel", "rho")), (n, level, name)
+    # A decomposed run's vtp pieces (.pvtp) converted to HDF5: one file per frame, the same values.
+    vtp = run_case(3, os.path.join(TMP, "h5_vtp3"), extra[:4])
+    r = serial(["convert", vtp, "--to", "hdf5"], BIN)
+    assert r.returncode == 0, r.stderr
+    for name in names:
+        a, b = load(os.path.join(ref, "frames", name)), load(os.path.join(vtp, "frames", name))
+        assert a["n"] == b["n"] and all((a[k] == b[k]).all() for k in ("id", "pos", "vel", "rho")), name
+    print(f"  {len(names)} frames, one file each on 1 and 3 ranks")
 
 
 def test_rerun_on_same_rank_count_is_bit_identical():

@@ -13,7 +13,7 @@
 #include "view/camera.hpp"
 #include "view/colormap.hpp"
 #include "view/vertex_fill.hpp"
-#include "view/vtp_reader.hpp"
+#include "io/vtp_reader.hpp"
 
 namespace fs = std::filesystem;
 using namespace gridsph;

@@ -1,4 +1,4 @@
-#include "view/vtp_reader.hpp"
+#include "io/vtp_reader.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace gridsph::view {
+namespace gridsph {
 namespace {
 
 struct ArrayTag {
@@ -145,4 +145,4 @@ Snapshot read_vtp(const std::string& path, int dim) {
   return s;
 }
 
-}  // namespace gridsph::view
+}  // namespace gridsph
