@@ -13,8 +13,8 @@ from vtk.util.numpy_support import vtk_to_numpy
 
 def read_frame(path):
     """{"Points": (n, 3) positions, name: array for each point array} of a .vtp, a .pvtp or a
-    .vtkhdf frame (read by VTK's vtkHDFReader, as ParaView reads it)."""
-    if path.endswith(".vtkhdf"):
+    .hdf (VTKHDF) frame (read by VTK's vtkHDFReader, as ParaView reads it)."""
+    if path.endswith(".hdf"):
         reader = vtk.vtkHDFReader()
     else:
         reader = vtk.vtkXMLPolyDataReader() if path.endswith(".vtp") else vtk.vtkXMLPPolyDataReader()
@@ -32,8 +32,8 @@ def read_frame(path):
 
 def run_frames(run):
     """[(t, path)] of the frames a run's frames.pvd (or, for HDF5 frames, its
-    frames.vtkhdf.series) lists, in time order."""
-    series = os.path.join(run, "frames.vtkhdf.series")
+    frames.hdf.series) lists, in time order."""
+    series = os.path.join(run, "frames.hdf.series")
     if os.path.exists(series) and not os.path.exists(os.path.join(run, "frames.pvd")):
         with open(series) as f:
             return sorted((e["time"], os.path.join(run, e["name"])) for e in json.load(f)["files"])

@@ -1,5 +1,5 @@
 // gridsph convert RUN_DIR --to vtp|hdf5: a run's frames in the other format, beside the ones it
-// wrote (frames/*.vtp and frames.pvd, or frames/*.vtkhdf and frames.vtkhdf.series), for sharing
+// wrote (frames/*.vtp and frames.pvd, or frames/*.hdf and frames.hdf.series), for sharing
 // and for tools that read only one of them. Every particle and every field the frame holds is
 // carried over; positions are the frame's doubles.
 #include <fmt/format.h>
@@ -42,11 +42,11 @@ void add_convert_command(CLI::App& app) {
       bad_option("run_dir", args->run_dir, "holds no case.toml (not a gridsph run folder)");
     const CaseConfig cfg = load_case((dir / "case.toml").string(), {});
     const std::vector<PvdWriter::Frame> frames = run_frame_list(args->run_dir);
-    if (frames.empty()) bad_option("run_dir", args->run_dir, "holds no frames (frames.pvd or frames.vtkhdf.series)");
+    if (frames.empty()) bad_option("run_dir", args->run_dir, "holds no frames (frames.pvd or frames.hdf.series)");
     const fs::path out = args->out.empty() ? dir : fs::path(args->out);
     fs::create_directories(out / "frames");
     PvdWriter pvd((out / "frames.pvd").string());
-    VtkHdfSeries series((out / "frames.vtkhdf.series").string());
+    VtkHdfSeries series((out / "frames.hdf.series").string());
     const VtkHdfOptions h5{output_field_names(), "double", args->compression};
     for (const PvdWriter::Frame& f : frames) {
       Snapshot s = read_frame(f.file, cfg.dim);
@@ -56,14 +56,14 @@ void add_convert_command(CLI::App& app) {
         write_vtp((out / "frames" / (name + ".vtp")).string(), s);
         pvd.add(f.time, "frames/" + name + ".vtp");
       } else {
-        write_vtkhdf((out / "frames" / (name + ".vtkhdf")).string(), s, h5, nullptr);
-        series.add(f.time, "frames/" + name + ".vtkhdf");
+        write_vtkhdf((out / "frames" / (name + ".hdf")).string(), s, h5, nullptr);
+        series.add(f.time, "frames/" + name + ".hdf");
       }
     }
     if (args->to == "vtp") pvd.write();
     else series.write();
     fmt::print("{} frames written as {} into {}\n", frames.size(), args->to,
-               (out / (args->to == "vtp" ? "frames.pvd" : "frames.vtkhdf.series")).string());
+               (out / (args->to == "vtp" ? "frames.pvd" : "frames.hdf.series")).string());
   });
 }
 

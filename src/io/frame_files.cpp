@@ -28,7 +28,7 @@ std::vector<PvdWriter::Frame> run_frame_list(const std::string& dir) {
     }
     return out;
   }
-  VtkHdfSeries series((fs::path(dir) / "frames.vtkhdf.series").string());
+  VtkHdfSeries series((fs::path(dir) / "frames.hdf.series").string());
   series.load_until(std::numeric_limits<double>::infinity());
   for (const auto& f : series.frames()) out.push_back({f.time, (fs::path(dir) / f.name).string()});
   return out;
@@ -81,7 +81,7 @@ Snapshot read_pvtp(const std::string& path, int dim) {
 }  // namespace
 
 Snapshot read_frame(const std::string& path, int dim) {
-  if (ends_with(path, ".vtkhdf")) return read_vtkhdf(path, dim);
+  if (ends_with(path, ".hdf")) return read_vtkhdf(path, dim);
   if (ends_with(path, ".pvtp")) return read_pvtp(path, dim);
   return read_vtp(path, dim);
 }

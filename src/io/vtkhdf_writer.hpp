@@ -1,8 +1,9 @@
 #pragma once
 // Particle frames as VTKHDF: VTK's own HDF5 layout, which vtkHDFReader (VTK >= 9.1, ParaView >=
 // 5.10) opens without a plugin. One file per frame holds every particle of every process: in a
-// decomposed run all processes write it together (parallel HDF5 over MPI-IO, collective), each
-// its own piece.
+// decomposed run all processes write it together (parallel HDF5 over MPI-IO), each its own
+// piece. Frames are named .hdf, the extension ParaView 5.11 (Debian 12's) opens with its VTKHDF
+// reader; later versions also take .vtkhdf.
 //
 // Layout (an UnstructuredGrid of vertex cells, one piece per process, in rank order):
 //   /VTKHDF                attributes Version = [1, 0], Type = "UnstructuredGrid"; and, for
@@ -43,7 +44,7 @@ bool hdf5_frames_parallel();
 // std::runtime_error on failure.
 void write_vtkhdf(const std::string& path, const Snapshot& s, const VtkHdfOptions& o, const void* mpi_comm);
 
-// ParaView's file series (frames.vtkhdf.series): a JSON list of the frames and their times,
+// ParaView's file series (frames.hdf.series): a JSON list of the frames and their times,
 // rewritten atomically after every frame. Frame names are relative to the series' folder.
 class VtkHdfSeries {
  public:

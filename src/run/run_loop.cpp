@@ -73,7 +73,7 @@ class RunOutputs {
         gauge_query_(gauge_query(cfg.gauges, ctx_)),
         columns_(gauge_columns(cfg.gauges, cfg.dim)),
         pvd_((dir / "frames.pvd").string()),
-        series_((dir / "frames.vtkhdf.series").string()),
+        series_((dir / "frames.hdf.series").string()),
         hdf5_{cfg.output.fields, cfg.output.position, cfg.output.compression} {
     if (cfg.output.format != "hdf5") return;
     if (!hdf5_frames_available())
@@ -104,13 +104,13 @@ class RunOutputs {
   }
   // A frame of the snapshot (already taken) as frames/<name>.vtp, or in a decomposed run as the
   // pieces frames/<name>_p<rank>.vtp listed by frames/<name>.pvtp; with [output] format = "hdf5"
-  // as frames/<name>.vtkhdf, listed by frames.vtkhdf.series.
+  // as frames/<name>.hdf, listed by frames.hdf.series.
   void frame(const Snapshot& snap, const std::string& name) {
     const auto t0 = Clock::now();
     if (cfg_.output.format == "hdf5") {  // one file, written by every process together
-      write_vtkhdf((dir_ / "frames" / (name + ".vtkhdf")).string(), snap, hdf5_, group_.mpi_comm());
+      write_vtkhdf((dir_ / "frames" / (name + ".hdf")).string(), snap, hdf5_, group_.mpi_comm());
       if (group_.root()) {
-        series_.add(snap.t, "frames/" + name + ".vtkhdf");
+        series_.add(snap.t, "frames/" + name + ".hdf");
         series_.write();
       }
     } else if (group_.size() == 1) {

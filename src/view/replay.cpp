@@ -27,7 +27,7 @@ OverlayInfo info_for(const RunFolder& rf, size_t i, double fps) {
 }
 
 int screenshot(const ReplayOptions& opt, RunFolder& rf, ColorField field) {
-  if (rf.frames.empty()) throw InputError(rf.dir, 0, "", "", "the run has written no frame yet (frames.pvd or frames.vtkhdf.series)");
+  if (rf.frames.empty()) throw InputError(rf.dir, 0, "", "", "the run has written no frame yet (frames.pvd or frames.hdf.series)");
   const size_t i = std::isnan(opt.time) ? rf.frames.size() - 1 : rf.nearest(opt.time);
   Viewer v(opt.width, opt.height, rf.title, false, rf.dim, rf.dx, rf.domain_lo, rf.domain_hi);
   if (field == ColorField::distance && rf.reference_dir.empty())

@@ -1,7 +1,7 @@
 #pragma once
 // The frames of a run folder (gridsph run) or of a compare folder (gridsph compare: compare.csv
 // and one run folder per mode, double/, grid/, ...), for the replay. A folder whose run is still
-// going is read as far as its frames.pvd (or, for HDF5 frames, frames.vtkhdf.series) goes;
+// going is read as far as its frames.pvd (or, for HDF5 frames, frames.hdf.series) goes;
 // reload() picks up the frames written since.
 #include <string>
 #include <vector>

@@ -7,7 +7,7 @@
 - position = "exact" in grid mode: GridOrigin + cell * CellSize + offset gives the positions the
   run holds, and Points is their rounding to double; "float" writes Float32 points.
 - Compression: a smaller file, the same values.
-- frames.vtkhdf.series lists the frames with the times of the vtp run's frames.pvd; a run stopped
+- frames.hdf.series lists the frames with the times of the vtp run's frames.pvd; a run stopped
   and resumed lists each frame once.
 - `gridsph convert` both ways: every value carried over; bad arguments exit 2.
 - Bad [output] keys: exit 2 naming the key.
@@ -59,7 +59,7 @@ def test_every_field_equals_the_vtp_frame():
     h5 = run_ok(os.path.join(TMP, "h5"), ["-p", "grid"] + hdf5([]))
     fa, fb = run_frames(vtp), run_frames(h5)
     assert [t for t, _ in fa] == [t for t, _ in fb] and len(fa) == 4, (fa, fb)
-    assert all(p.endswith(".vtkhdf") for _, p in fb), fb
+    assert all(p.endswith(".hdf") for _, p in fb), fb
     for (_, a), (_, b) in zip(fa, fb):
         x, y = by_id(read_frame(a)), by_id(read_frame(b))
         assert sorted(x) == sorted(y), (sorted(x), sorted(y))
@@ -123,9 +123,9 @@ def test_resumed_run_lists_each_frame_once():
     assert r.returncode == 130, (r.returncode, r.stderr)
     r = run(["run", "--resume", out, "--quiet"])
     assert r.returncode == 0, r.stderr
-    with open(os.path.join(ref, "frames.vtkhdf.series")) as f:
+    with open(os.path.join(ref, "frames.hdf.series")) as f:
         a = json.load(f)
-    with open(os.path.join(out, "frames.vtkhdf.series")) as f:
+    with open(os.path.join(out, "frames.hdf.series")) as f:
         b = json.load(f)
     assert a == b, (a, b)
     for (_, x), (_, y) in zip(run_frames(ref), run_frames(out)):
@@ -141,7 +141,7 @@ def test_convert_both_ways_keeps_every_value():
     back = os.path.join(TMP, "conv_back")
     r = run(["convert", vtp, "--to", "hdf5", "--out", back, "--compression", "3"])
     assert r.returncode == 0, r.stderr
-    for frames in (run_frames(h5), run_frames(back)):  # frames.pvd of h5/, frames.vtkhdf.series of back/
+    for frames in (run_frames(h5), run_frames(back)):  # frames.pvd of h5/, frames.hdf.series of back/
         assert [t for t, _ in frames] == [t for t, _ in run_frames(vtp)], frames
         for (_, a), (_, b) in zip(run_frames(vtp), frames):
             x, y = by_id(read_frame(a)), by_id(read_frame(b))

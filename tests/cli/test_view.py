@@ -208,7 +208,7 @@ def test_headless_screenshot_shows_particles_and_matches_the_window():
 
 
 def test_replay_of_hdf5_frames_draws_what_vtp_frames_draw():
-    """gridsph view reads a run's HDF5 frames (frames.vtkhdf.series, [output] format = "hdf5") and
+    """gridsph view reads a run's HDF5 frames (frames.hdf.series, [output] format = "hdf5") and
     draws the very pixels it draws from the same run's vtp frames."""
     fail_if_no_view()
     shots = {}

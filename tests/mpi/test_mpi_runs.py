@@ -84,7 +84,7 @@ def last_frame(out):
 
 
 def load(path):
-    if path.endswith(".vtkhdf"):
+    if path.endswith(".hdf"):
         r = vtk.vtkHDFReader()
     else:
         r = vtk.vtkXMLPPolyDataReader() if path.endswith(".pvtp") else vtk.vtkXMLPolyDataReader()
@@ -200,11 +200,11 @@ def test_hdf5_frames_are_one_file_on_1_and_3_ranks():
     extra = ["-p", "grid", "--t-end", "0.02", "--set", "output.format=hdf5", "--set", "output.position=exact"]
     ref = run_case(0, os.path.join(TMP, "h5_s"), extra)
     names = sorted(os.listdir(os.path.join(ref, "frames")))
-    assert names and all(n.endswith(".vtkhdf") for n in names), names
+    assert names and all(n.endswith(".hdf") for n in names), names
     for n, level in ((1, 3), (3, 3), (3, 0)):  # deflated: collective writes; plain: independent ones
         out = run_case(n, os.path.join(TMP, f"h5_p{n}_{level}"), extra + ["--set", f"output.compression={level}"])
         assert sorted(os.listdir(os.path.join(out, "frames"))) == names, f"{n} ranks: one file per frame"
-        with open(os.path.join(ref, "frames.vtkhdf.series")) as f, open(os.path.join(out, "frames.vtkhdf.series")) as g:
+        with open(os.path.join(ref, "frames.hdf.series")) as f, open(os.path.join(out, "frames.hdf.series")) as g:
             assert json.load(f) == json.load(g)
         for name in names:
             a, b = load(os.path.join(ref, "frames", name)), load(os.path.join(out, "frames", name))
