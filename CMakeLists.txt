@@ -127,15 +127,13 @@ if(GRIDSPH_MPI)
   gridsph_warnings(gridsph_mpi)
 endif()
 # HDF5 frames ([output] format = "hdf5", io/vtkhdf_writer.hpp): Debian's libhdf5-openmpi-dev, so
-# that the processes of a decomposed run write one file together; a serial HDF5 otherwise.
+# that the processes of a decomposed run write one file together; a build without MPI takes a
+# serial HDF5 (libhdf5-dev) or none, so that it links no MPI library.
 if(GRIDSPH_MPI)
   pkg_check_modules(HDF5 QUIET IMPORTED_TARGET hdf5-openmpi)
 endif()
 if(NOT HDF5_FOUND)
   pkg_check_modules(HDF5 QUIET IMPORTED_TARGET hdf5-serial)
-endif()
-if(NOT HDF5_FOUND)  # the MPI build of HDF5 also writes files from one process
-  pkg_check_modules(HDF5 QUIET IMPORTED_TARGET hdf5-openmpi)
 endif()
 option(GRIDSPH_HDF5 "Write HDF5 (VTKHDF) frames (needs libhdf5-openmpi-dev or libhdf5-dev)" ${HDF5_FOUND})
 if(GRIDSPH_HDF5)

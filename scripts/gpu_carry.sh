@@ -49,7 +49,7 @@ mkdir -p "$BUILD"
 # report this machine can make: it has no cuobjdump).
 nice -n "$NICE" cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DGRIDSPH_CUDA=ON -DGRIDSPH_PORTABLE=ON -DCMAKE_CUDA_ARCHITECTURES=90-real \
-  -DGRIDSPH_CUDA_EMULATION=OFF -DGRIDSPH_VIEW=OFF -DGRIDSPH_MPI=OFF -DGRIDSPH_BENCH=OFF -DGRIDSPH_TESTS=ON \
+  -DGRIDSPH_CUDA_EMULATION=OFF -DGRIDSPH_VIEW=OFF -DGRIDSPH_MPI=OFF -DGRIDSPH_HDF5=OFF -DGRIDSPH_BENCH=OFF -DGRIDSPH_TESTS=ON \
   -DCMAKE_CUDA_FLAGS=-Xptxas=-v \
   "-DCMAKE_BUILD_RPATH=\$ORIGIN/lib" -DCMAKE_EXE_LINKER_FLAGS=-Wl,--disable-new-dtags "${launcher[@]}" \
   >"$BUILD/carry_configure.log" 2>&1 || { cat "$BUILD/carry_configure.log" >&2; exit 1; }
