@@ -26,6 +26,7 @@ import json
 import math
 import os
 import shutil
+import socket
 import subprocess
 import sys
 import tempfile
@@ -57,6 +58,18 @@ def viridis_table():
 VIRIDIS = viridis_table()
 
 
+def accepts(path):
+    """Whether a server listens on the Unix socket at path."""
+    if not os.path.exists(path):
+        return False
+    with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as c:
+        try:
+            c.connect(path)
+            return True
+        except OSError:
+            return False
+
+
 @contextlib.contextmanager
 def xvfb():
     """A private X server; yields the environment to run gridsph under it."""
@@ -74,10 +87,16 @@ def xvfb():
             time.sleep(0.05)
         if p.poll() is not None:
             continue  # lost a race for this number: try the next
-        if not os.path.exists(f"/tmp/.X11-unix/X{n}"):
+        # The socket file exists from bind(); a client that connects before the server listens is
+        # refused and GLFW reports no display (seen on a loaded CI machine): wait for a connection.
+        while time.time() < deadline and p.poll() is None and not accepts(f"/tmp/.X11-unix/X{n}"):
+            time.sleep(0.05)
+        if p.poll() is not None:
+            continue
+        if not accepts(f"/tmp/.X11-unix/X{n}"):
             p.kill()
             p.wait()
-            raise AssertionError(f"Xvfb :{n} did not open its socket within 120 s")
+            raise AssertionError(f"Xvfb :{n} did not accept a connection within 120 s")
         try:
             env = dict(os.environ, DISPLAY=f":{n}", LIBGL_ALWAYS_SOFTWARE="1")
             yield env
