@@ -10,6 +10,9 @@ file(GLOB_RECURSE GRIDSPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 if(NOT GRIDSPH_VIEW)  # tests/view/ tests the view library (the window itself: cli/test_view.py)
   list(FILTER GRIDSPH_TEST_SOURCES EXCLUDE REGEX "/view/[^/]*_test\\.cpp$")
 endif()
+if(NOT GRIDSPH_HDF5)  # unit/io_vtkhdf_test.cpp reads the frames with HDF5 itself
+  list(FILTER GRIDSPH_TEST_SOURCES EXCLUDE REGEX "/io_vtkhdf_test\\.cpp$")
+endif()
 add_library(gridsph_test_objects OBJECT ${GRIDSPH_TEST_SOURCES} support/backends.cpp support/source_files.cpp
             support/gauges_reference.cpp)
 target_link_libraries(gridsph_test_objects PUBLIC gridsph_lib GTest::gtest)
@@ -18,6 +21,9 @@ target_compile_definitions(gridsph_test_objects PUBLIC
   GRIDSPH_COMPILED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"  # the fallback of support/source_files.hpp only
   GRIDSPH_BINARY="$<TARGET_FILE:gridsph>")
 gridsph_warnings(gridsph_test_objects)
+if(GRIDSPH_HDF5)
+  target_link_libraries(gridsph_test_objects PUBLIC PkgConfig::HDF5)
+endif()
 if(GRIDSPH_VIEW)
   target_link_libraries(gridsph_test_objects PUBLIC gridsph_view)
 endif()

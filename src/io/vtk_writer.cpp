@@ -140,10 +140,7 @@ void write_vtp(const std::string& path, const Snapshot& s) {
   write_block<double>(f, n, [&](size_t i) { return s.p[i]; });
   write_block<uint8_t>(f, n, [&](size_t i) { return s.type[i]; });
   write_block<uint32_t>(f, n, [&](size_t i) { return s.id[i]; });
-  write_block<double>(f, n, [&](size_t i) {
-    const double* v = &s.vel[3 * i];
-    return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  });
+  write_block<double>(f, n, [&](size_t i) { return s.speed(i); });
   write_points_tail(f, n, s.pos.data());
   f.commit();
 }

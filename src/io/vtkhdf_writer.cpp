@@ -36,6 +36,7 @@ class Handle {
   }
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
   operator hid_t() const { return id_; }
   bool ok() const { return id_ >= 0; }
   void reset(hid_t id) {
@@ -109,13 +110,66 @@ class FrameFile {
   }
 
   // A dataset of `total` rows of `comps` values (file type ftype), this process writing `n` rows
-  // from `data` (memory type mtype) at row `first`. Every process calls it (collective).
+  // from `data` (memory type mtype, rows in order) at row `first`. Every process calls it
+  // (collective).
   void dataset(hid_t group, const char* name, hid_t ftype, hid_t mtype, int comps, hsize_t first, hsize_t n,
                hsize_t total, const void* data) {
+    Handle ds = create(group, name, ftype, comps, total);
+    const size_t row_bytes = size_t(comps) * H5Tget_size(mtype);
+    const hsize_t block = block_rows(row_bytes, n);
+    for (hsize_t k = 0; k < n || k == 0; k += block)
+      write_rows(ds, name, mtype, comps, first + k, std::min(block, n - k),
+                 static_cast<const char*>(data) + k * row_bytes);
+  }
+
+  // The same for an array the writer makes (the vertex cells, float points, speed): fill(k0, k1,
+  // out) writes rows k0 .. k1 - 1 into out, block by block, so that no whole copy is held.
+  template <class T, class Fill>
+  void computed(hid_t group, const char* name, hid_t ftype, hid_t mtype, int comps, hsize_t first, hsize_t n,
+                hsize_t total, Fill fill) {
+    Handle ds = create(group, name, ftype, comps, total);
+    const hsize_t block = block_rows(size_t(comps) * sizeof(T), n);
+    std::vector<T> buf(size_t(std::min(block, n)) * size_t(comps));
+    for (hsize_t k = 0; k < n || k == 0; k += block) {
+      const hsize_t m = std::min(block, n - k);
+      fill(size_t(k), size_t(k + m), buf.data());
+      write_rows(ds, name, mtype, comps, first + k, m, buf.data());
+    }
+  }
+
+  // Per-point rows of this process.
+  void points(hid_t group, const char* name, hid_t ftype, hid_t mtype, int comps, const void* data, hsize_t n) {
+    dataset(group, name, ftype, mtype, comps, rows_.first, n, rows_.total, data);
+  }
+  template <class T, class Fill>
+  void computed_points(hid_t group, const char* name, hid_t ftype, hid_t mtype, int comps, hsize_t n, Fill fill) {
+    computed<T>(group, name, ftype, mtype, comps, rows_.first, n, rows_.total, fill);
+  }
+
+  void close() {
+    root_.close();
+    need(file_.close() >= 0, path_, "close the file");
+  }
+
+ private:
+  // Uncompressed, a process writes its rows in blocks of about 4 MiB (one H5Dwrite, so one pwrite,
+  // each): one 240 MB pwrite into the page cache measured 1.5-3x slower here than the same bytes
+  // in 4 MiB pieces, and the arrays the writer makes need only a block's buffer. Deflated
+  // datasets go in one write: under MPI they are written collectively, which needs the same
+  // calls on every process, and a block would cut chunks.
+  static constexpr size_t kBlockBytes = size_t(4) << 20;
+  hsize_t block_rows(size_t row_bytes, hsize_t n) const {
+    if (compression_ > 0) return std::max<hsize_t>(n, 1);
+    return std::max<hsize_t>(1, hsize_t(kBlockBytes / row_bytes));
+  }
+
+  Handle create(hid_t group, const char* name, hid_t ftype, int comps, hsize_t total) {
     const int rank = comps > 1 ? 2 : 1;
     const hsize_t dims[2] = {total, hsize_t(comps)};
     Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
     Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    // Every row is written, so HDF5 need not write fill values first.
+    need(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER) >= 0, path_, "set the fill time");
     if (compression_ > 0 && total > 0) {
       const hsize_t chunk[2] = {std::min<hsize_t>(total, 65536), hsize_t(comps)};
       need(H5Pset_chunk(dcpl, rank, chunk) >= 0 && H5Pset_deflate(dcpl, unsigned(compression_)) >= 0, path_,
@@ -123,6 +177,12 @@ class FrameFile {
     }
     Handle ds(H5Dcreate2(group, name, ftype, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose);
     need(ds.ok(), path_, name);
+    return ds;
+  }
+
+  // Rows first .. first + n - 1 from data; n = 0 takes part in a collective write with nothing.
+  void write_rows(hid_t ds, const char* name, hid_t mtype, int comps, hsize_t first, hsize_t n, const void* data) {
+    const int rank = comps > 1 ? 2 : 1;
     Handle fs(H5Dget_space(ds), H5Sclose);
     const hsize_t start[2] = {first, 0}, count[2] = {n, hsize_t(comps)};
     Handle ms(H5Screate_simple(rank, count, nullptr), H5Sclose);
@@ -135,17 +195,6 @@ class FrameFile {
     need(H5Dwrite(ds, mtype, ms, fs, dxpl_, data) >= 0, path_, name);
   }
 
-  // Per-point rows of this process.
-  void points(hid_t group, const char* name, hid_t ftype, hid_t mtype, int comps, const void* data, hsize_t n) {
-    dataset(group, name, ftype, mtype, comps, rows_.first, n, rows_.total, data);
-  }
-
-  void close() {
-    root_.close();
-    need(file_.close() >= 0, path_, "close the file");
-  }
-
- private:
   std::string path_;
   Rows rows_;
   int compression_;
@@ -207,16 +256,19 @@ void write_vtkhdf(const std::string& path, const Snapshot& s, const VtkHdfOption
   for (const char* name : {"NumberOfPoints", "NumberOfCells", "NumberOfConnectivityIds"})
     f.dataset(f.root(), name, H5T_STD_I64LE, H5T_NATIVE_INT64, 1, piece, 1, pieces, &count);
   // The vertex cells: piece-local ids, and n + 1 offsets per piece.
-  std::vector<int64_t> ids(n + 1);
-  for (size_t k = 0; k <= n; ++k) ids[k] = int64_t(k);
-  f.dataset(f.root(), "Offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, rows.first + piece, n + 1, rows.total + pieces,
-            ids.data());
-  f.points(f.root(), "Connectivity", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, ids.data(), n);
-  const std::vector<uint8_t> vertex(n, 1);  // VTK_VERTEX
-  f.points(f.root(), "Types", H5T_STD_U8LE, H5T_NATIVE_UINT8, 1, vertex.data(), n);
+  auto index = [](size_t k0, size_t k1, int64_t* out) {
+    for (size_t k = k0; k < k1; ++k) out[k - k0] = int64_t(k);
+  };
+  f.computed<int64_t>(f.root(), "Offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, rows.first + piece, n + 1,
+                      rows.total + pieces, index);
+  f.computed_points<int64_t>(f.root(), "Connectivity", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, n, index);
+  f.computed_points<uint8_t>(f.root(), "Types", H5T_STD_U8LE, H5T_NATIVE_UINT8, 1, n,
+                             [](size_t k0, size_t k1, uint8_t* out) { std::fill(out, out + (k1 - k0), 1); });  // VTK_VERTEX
   if (o.position == "float") {
-    const std::vector<float> xf(s.pos.begin(), s.pos.begin() + long(3 * n));
-    f.points(f.root(), "Points", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, 3, xf.data(), n);
+    f.computed_points<float>(f.root(), "Points", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, 3, n,
+                             [&](size_t k0, size_t k1, float* out) {
+                               for (size_t i = 3 * k0; i < 3 * k1; ++i) out[i - 3 * k0] = float(s.pos[i]);
+                             });
   } else {
     f.points(f.root(), "Points", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 3, s.pos.data(), n);
   }
@@ -226,11 +278,10 @@ void write_vtkhdf(const std::string& path, const Snapshot& s, const VtkHdfOption
     if (field == "velocity") {
       f.points(pd, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 3, s.vel.data(), n);
     } else if (field == "speed") {
-      std::vector<double> sp(n);
-      for (size_t k = 0; k < n; ++k)
-        sp[k] = std::sqrt(s.vel[3 * k] * s.vel[3 * k] + s.vel[3 * k + 1] * s.vel[3 * k + 1] +
-                          s.vel[3 * k + 2] * s.vel[3 * k + 2]);
-      f.points(pd, "speed", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, sp.data(), n);
+      f.computed_points<double>(pd, "speed", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, n,
+                                [&](size_t k0, size_t k1, double* out) {
+                                  for (size_t k = k0; k < k1; ++k) out[k - k0] = s.speed(k);
+                                });
     } else if (field == "density") {
       f.points(pd, "density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, s.rho.data(), n);
     } else if (field == "pressure") {

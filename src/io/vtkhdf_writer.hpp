@@ -19,8 +19,11 @@
 //                          cell Int32 x3 and offset Float32 x3, from which
 //                          Points = GridOrigin + cell * CellSize + offset exactly as the run
 //                          holds it
-// Datasets are chunked and deflated when compression > 0. The file is written to path + ".tmp"
-// and renamed, so a crash never leaves a half file.
+// Datasets are chunked and deflated when compression > 0. Uncompressed, each process writes its
+// rows in blocks of about 4 MiB (docs/performance.md, "Frames: vtp and HDF5"). The file is
+// written to path + ".tmp" and renamed, so a crash never leaves a half file. One file per frame,
+// not one per run with a time axis: ParaView 5.11 reads no VTKHDF time steps (VTK 9.3 brought
+// them), and a kill mid-write loses one frame, not the run's.
 #include <string>
 #include <vector>
 

@@ -2,6 +2,7 @@
 // Everything a frame, a gauge or a test needs of the particles at one instant, in double and in
 // absolute coordinates (the case's origin included), whatever the solver's precision mode.
 // 2D/1D cases leave the unused components 0 so VTK always sees 3-component vectors.
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -27,6 +28,11 @@ struct Snapshot {
   double grid_origin[3] = {0, 0, 0};
   double cell_size = 0;
   size_t size() const { return n_fluid + n_boundary; }  // the particles this process owns
+  // |v| of particle k, the "speed" array of every frame format.
+  double speed(size_t k) const {
+    const double* v = &vel[3 * k];
+    return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  }
 };
 
 }  // namespace gridsph

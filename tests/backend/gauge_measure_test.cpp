@@ -141,11 +141,6 @@ TEST(FluidTotals, SplitSumsExactlyInAnyOrder) {
 
 INSTANTIATE_TEST_SUITE_P(AllModes, GaugeMeasureTest, ::testing::ValuesIn(backend_combos(all_modes())), combo_name);
 
-std::vector<Combo> cpu_only() {
-  std::vector<Combo> v;
-  for (const std::string& m : all_modes()) v.push_back({"cpu", m, 2});
-  return v;
-}
-INSTANTIATE_TEST_SUITE_P(AllModes, GaugeThreadsTest, ::testing::ValuesIn(cpu_only()), combo_name);
+INSTANTIATE_TEST_SUITE_P(AllModes, GaugeThreadsTest, ::testing::ValuesIn(cpu_combos(all_modes())), combo_name);
 
 }  // namespace

@@ -9,6 +9,9 @@
 - Compression: a smaller file, the same values.
 - frames.hdf.series lists the frames with the times of the vtp run's frames.pvd; a run stopped
   and resumed lists each frame once.
+- A run killed (SIGKILL) while it writes a frame: every frame the series lists, and every .hdf
+  file in frames/, reads whole; the series parses; the half-written frame is a .tmp, never an
+  .hdf; the run resumed from its checkpoint ends with the series and frames of an unkilled run.
 - `gridsph convert` both ways: every value carried over; bad arguments exit 2.
 - Bad [output] keys: exit 2 naming the key.
 
@@ -17,9 +20,11 @@ Run by ctest with GRIDSPH_BIN and GRIDSPH_SOURCE_DIR set. Needs a build with HDF
 """
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import traceback
 
 import numpy as np
@@ -123,6 +128,75 @@ def test_resumed_run_lists_each_frame_once():
     assert r.returncode == 130, (r.returncode, r.stderr)
     r = run(["run", "--resume", out, "--quiet"])
     assert r.returncode == 0, r.stderr
+    with open(os.path.join(ref, "frames.hdf.series")) as f:
+        a = json.load(f)
+    with open(os.path.join(out, "frames.hdf.series")) as f:
+        b = json.load(f)
+    assert a == b, (a, b)
+    for (_, x), (_, y) in zip(run_frames(ref), run_frames(out)):
+        fx, fy = read_frame(x), read_frame(y)
+        assert all((fx[k] == fy[k]).all() for k in fx), (x, y)
+
+
+def kill_while_writing(args, run_dir, timeout=60):
+    """Starts `gridsph run args` (its folder run_dir), polls run_dir/frames, once the run has
+    written a checkpoint, until a frame is being written (its .tmp file exists) and kills the run
+    with SIGKILL at once. True when the kill left the .tmp behind, so
+    that it fell inside the write; False when the run got past the rename first or ended."""
+    proc = subprocess.Popen([BIN] + args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    frames_dir = os.path.join(run_dir, "frames")
+    checkpoint = os.path.join(run_dir, "checkpoint.bin")
+    end = time.monotonic() + timeout
+    try:
+        while proc.poll() is None and time.monotonic() < end:
+            try:
+                names = os.listdir(frames_dir)
+            except FileNotFoundError:
+                continue
+            tmp = [n for n in names if n.endswith(".tmp")]
+            if tmp and os.path.exists(checkpoint):
+                os.kill(proc.pid, signal.SIGKILL)
+                proc.wait()
+                return os.path.exists(os.path.join(frames_dir, tmp[0]))
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return False
+
+
+def test_killed_mid_write_leaves_every_earlier_frame_readable():
+    # Every output time a frame, deflated at level 9 so that a write lasts long enough to be caught,
+    # and a checkpoint every 20 ms to resume from.
+    extra = ["--set", "time.t_end=0.06", "--set", "time.frame_every=1", "--set", "time.checkpoint_interval=0.02",
+             "--set", "output.compression=9", "--threads", "1", "--quiet"]
+    ref = os.path.join(TMP, "kill_ref")
+    r = run(["run", "--out", ref] + extra + hdf5([]))
+    assert r.returncode == 0, r.stderr
+    out = os.path.join(TMP, "killed")
+    frames = os.path.join(out, "frames")
+    caught = False
+    for attempt in range(20):
+        if os.path.exists(out):
+            subprocess.run(["rm", "-rf", out], check=True)
+        if kill_while_writing(["run", "--out", out] + extra + hdf5([]), out):
+            caught = True
+            break
+    assert caught, "20 tries never killed the run inside a frame write"
+    with open(os.path.join(out, "frames.hdf.series")) as f:
+        listed = [e["name"] for e in json.load(f)["files"]]
+    names = sorted(os.listdir(frames))
+    assert any(n.endswith(".tmp") for n in names), names
+    whole = [n for n in names if n.endswith(".hdf")]
+    assert len(whole) >= 2 and all("frames/" + n in listed or n == whole[-1] for n in whole), (listed, whole)
+    n = len(read_frame(run_frames(ref)[0][1])["id"])
+    for name in whole:
+        f = read_frame(os.path.join(frames, name))
+        assert len(f["id"]) == n and np.isfinite(f["Points"]).all(), name
+    # The resumed run ends as the unkilled one did, the half-written frame replaced.
+    r = run(["run", "--resume", out, "--quiet"])
+    assert r.returncode == 0, r.stderr
+    assert not any(n.endswith(".tmp") for n in os.listdir(frames)), os.listdir(frames)
     with open(os.path.join(ref, "frames.hdf.series")) as f:
         a = json.load(f)
     with open(os.path.join(out, "frames.hdf.series")) as f:

@@ -37,6 +37,13 @@ std::vector<Combo> cuda_combos(const std::vector<std::string>& modes, const std:
   return combos_of(cuda, modes, dims);
 }
 
+std::vector<Combo> cpu_combos(const std::vector<std::string>& modes, const std::vector<int>& dims) {
+  std::vector<std::string> cpu;
+  for (const auto& b : test_backends())
+    if (b == "cpu") cpu.push_back(b);
+  return combos_of(cpu, modes, dims);
+}
+
 std::string combo_name(const ::testing::TestParamInfo<Combo>& info) {
   std::string b = info.param.backend;
   if (!b.empty()) b[0] = char(std::toupper(static_cast<unsigned char>(b[0])));

@@ -29,6 +29,8 @@ struct Combo {
 std::vector<Combo> backend_combos(const std::vector<std::string>& modes, const std::vector<int>& dims = {2});
 // Only the cuda backend, when this program runs it, x modes x dims (the CPU is the reference).
 std::vector<Combo> cuda_combos(const std::vector<std::string>& modes, const std::vector<int>& dims = {2});
+// Only the cpu backend, when this program runs it (the thread-count tests: a CPU property).
+std::vector<Combo> cpu_combos(const std::vector<std::string>& modes, const std::vector<int>& dims = {2});
 // "Cuda_gridf_2D": the backend capitalised (so `ctest -R Cuda` selects the CUDA runs).
 std::string combo_name(const ::testing::TestParamInfo<Combo>& info);
 std::string describe(const Combo& c);  // "cuda gridf 2D", for messages
