@@ -6,6 +6,7 @@
 // accumulators, so the sums are bit-identical for any thread count). K is the kernel type: a
 // template argument, so that the lanes' arithmetic is straight-line code.
 #include "core/physics/density_gradient.hpp"
+#include "core/physics/scheme_gather.hpp"
 #include "core/physics/scheme_terms.hpp"
 #include "cpu/half_stencil.hpp"
 
@@ -44,7 +45,6 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
   Real mine_rho[W] = {};
   Real mine_mu[W] = {};
   const Real fluid_reach2 = kern.support2, wall_reach2 = k.wall_reach2(kern.support2);
-  const bool dbc = k.wall_state != Real(0);
   auto near = [&](const auto& x, const auto& cell, int j, Real reach2) GRIDSPH_LANE_INLINE {
     const auto rij = P::pair_vector(pos_i, P::template load<D>(x, cell, j), g);
     return dot(rij, rij) < reach2;
@@ -91,18 +91,8 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
                            [&](int l, int j, bool valid) GRIDSPH_LANE_INLINE {
       const auto rij = P::pair_vector(pos_i, P::template load<D>(b.x, b.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
-      Real vij[D];
-      Real vr = Real(0), gr = Real(0);
-      for (int d = 0; d < D; ++d) {
-        vij[d] = Real(v_i[d] - b.v[d][j]);  // a repulsive or dbc wall's v is 0
-        vr += vij[d] * rij[d];
-        gr += k.gravity[d] * rij[d];
-      }
-      const Real F = kern.grad_factor(r2);
-      const Real rho_j = b.rho[j];  // dynamic walls: the wall's own (as scheme_gather.hpp reads it)
-      const auto t = dbc ? scheme_dbc_pair<Real, D>(k, F, r2, vr, rho_i, pr_i, c_i, rho_j,
-                                                    pressure_term(rho_j, b.p[j]), k.eos.sound_speed(rho_j))
-                         : scheme_wall_pair<Real, D>(k, F, r2, vr, gr, rho_i, pr_i, c_i);
+      Real vij[D];  // the gather's own wall term (core/physics/scheme_gather.hpp), so the same bits
+      const auto t = scheme_wall_neighbour<P, D>(k, kern, b, j, v_i, rij, r2, rho_i, pr_i, c_i, vij);
       for (int d = 0; d < D; ++d) mine[d][l] += t.s * rij[d] + t.lam * vij[d];
       mine_rho[l] += t.drho;
       mine_mu[l] = gmax(mine_mu[l], t.abs_mu);
