@@ -1,6 +1,7 @@
 #pragma once
 // One simulation run from a validated case to its output folder: the time loop of Fig. 1, exact
 // output times, frames, gauges, progress, interruption, checkpoints and run.json.
+#include <atomic>
 #include <string>
 
 #include "model/case_config.hpp"
@@ -11,12 +12,15 @@ class RunObserver;
 class RunGroup;
 
 struct RunOptions {
-  std::string out_dir = "out";
+  std::string out_dir = "out";  // empty: nothing is written (the Python module's out=None)
   bool overwrite = false;
   bool quiet = false;
-  bool resume = false;         // continue from out_dir/checkpoint.bin
+  bool resume = false;         // continue from out_dir/checkpoint.bin (or resume_from)
+  std::string resume_from;     // the checkpoint to resume from, where it is not out_dir's
   long long max_steps = -1;    // stop after this many steps as if interrupted (tests, batch limits)
   bool progress_tty = true;    // a live line when stderr is a terminal
+  const std::atomic<int>* interrupt = nullptr;  // > 0: stop as interrupted (run_case: SIGINT/SIGTERM)
+  bool keep_measure_rows = false;  // measures' rows also kept in memory (RunSession::measures(): Python)
   RunObserver* observer = nullptr;  // gridsph run --view (model/run_observer.hpp): sees snapshots, may pause or stop the run
 };
 

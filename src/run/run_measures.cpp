@@ -15,12 +15,19 @@ constexpr size_t kBlockRows = 4096;  // buffered rows of all measures before the
 
 RunMeasures::RunMeasures(const fs::path& run_dir, const CaseConfig& cfg, const SolverSetup& whole, RunGroup& group)
     : dir_(run_dir / "measure"), group_(group), ms_(compile_measures(cfg, whole)), last_interval_(ms_.size(), -1),
-      files_(ms_.size()), pending_(ms_.size()) {}
+      files_(ms_.size()), pending_(ms_.size()), kept_(ms_.size()) {}
 
 void RunMeasures::start_new() {
   if (ms_.empty() || !group_.root()) return;
   fs::create_directories(dir_);
   for (size_t k = 0; k < ms_.size(); ++k) files_[k].open((dir_ / (ms_[k].common.name + ".csv")).string(), ms_[k].columns);
+}
+
+void RunMeasures::start_without_files(double t, double dt_prev) {
+  // Every step in a new interval takes a row, so the last row before the checkpoint lies in the
+  // interval of the step before it, t - dt_prev.
+  for (size_t k = 0; k < ms_.size(); ++k)
+    last_interval_[k] = dt_prev > 0 && ms_[k].common.every.steps == 0 ? interval(k, t - dt_prev) : -1;
 }
 
 void RunMeasures::continue_after(double t, double dt_prev) {
@@ -83,6 +90,7 @@ void RunMeasures::step(Solver& solver, double t, long long step) {
         ms_[k].values(sums_.points.data() + b.point_at[i] * kPointSums, sums_.gates.data() + b.gate_at[i] * kGateSums,
                       sums_.parts.data() + b.part_at[i] * kPartSums, fine_sums_.points.data() + fine_at[i] * kPointSums);
     row.insert(row.end(), v.begin(), v.end());
+    if (keep_) kept_[k].push_back(row);
     pending_[k].push_back(std::move(row));
     ++pending_rows_;
   }

@@ -27,6 +27,15 @@ class RunMeasures {
 
   bool empty() const { return ms_.empty(); }
   void start_new();
+  // A run without an output folder (the Python module's out=None): no files; a resumed one
+  // decides from its checkpoint's t and dt_prev which measures are due next.
+  void start_without_files(double t, double dt_prev);
+  // Keep every row in memory as well (read while the run goes on: the Python module).
+  void keep_rows() { keep_ = true; }
+  size_t size() const { return ms_.size(); }
+  const std::string& name(size_t k) const { return ms_[k].common.name; }
+  const std::vector<std::string>& columns(size_t k) const { return ms_[k].columns; }
+  const std::vector<std::vector<double>>& rows(size_t k) const { return kept_[k]; }
   // A resumed run: t and dt_prev of the checkpoint (the rows of its step and later are taken again).
   void continue_after(double t, double dt_prev);
   // Called by every process after begin_step at every step: takes the measures due at (t, step).
@@ -45,7 +54,8 @@ class RunMeasures {
   std::vector<CompiledMeasure> ms_;
   std::vector<long long> last_interval_;  // per measure with `every` in seconds: the interval of its last row
   std::vector<CsvWriter> files_;
-  std::vector<std::vector<std::vector<double>>> pending_;
+  std::vector<std::vector<std::vector<double>>> pending_, kept_;
+  bool keep_ = false;
   std::vector<size_t> due_;
   MeasureSums sums_, fine_sums_;
   size_t pending_rows_ = 0;
