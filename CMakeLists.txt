@@ -63,6 +63,26 @@ if(GRIDSPH_SANITIZE)
 endif()
 message(STATUS "gridsph: sanitizers (GRIDSPH_SANITIZE) ${GRIDSPH_SANITIZE}")
 
+# The Python module (import gridsph: python/): pybind11 from Debian (pybind11-dev), built with
+# Debian's /usr/bin/python3 where it exists (another python3 first on PATH may lack its numpy);
+# on by default when pybind11 is found.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG QUIET)
+option(GRIDSPH_PYTHON "Build the Python module (import gridsph; needs pybind11-dev)" ${pybind11_FOUND})
+if(GRIDSPH_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "GRIDSPH_PYTHON is on but pybind11 was not found (apt-get install pybind11-dev)")
+endif()
+# A Python extension is a shared library: every library it links (gridsph_lib, the CUDA backend
+# or its stand-in) is compiled position-independent. The program links the same objects, so the
+# program and the module compute with the very same code (bit-identical results).
+if(GRIDSPH_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+message(STATUS "gridsph: Python module (GRIDSPH_PYTHON) ${GRIDSPH_PYTHON}")
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
@@ -165,6 +185,10 @@ endif()
 gridsph_warnings(gridsph_app_objects)
 add_executable(gridsph)
 target_link_libraries(gridsph PRIVATE gridsph_app_objects gridsph_lib ${GRIDSPH_CUDA_BACKEND})
+
+if(GRIDSPH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # ---- tests and benchmarks -------------------------------------------------------------------
 if(GRIDSPH_TESTS)

@@ -1,0 +1,29 @@
+# import gridsph: the package python/gridsph (pure Python) with the extension _gridsph beside it,
+# both put in <build>/python/gridsph, so that PYTHONPATH=<build>/python imports the build tree.
+file(GLOB GRIDSPH_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+pybind11_add_module(_gridsph ${GRIDSPH_PY_SOURCES})
+# Its backend as the program's: the CUDA one, or the stand-in that reports "no CUDA backend".
+target_link_libraries(_gridsph PRIVATE gridsph_lib ${GRIDSPH_CUDA_BACKEND})
+gridsph_warnings(_gridsph)
+set(GRIDSPH_PY_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/gridsph)
+set_target_properties(_gridsph PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRIDSPH_PY_PACKAGE_DIR})
+
+# The package's Python files, copied next to the extension at build time.
+file(GLOB GRIDSPH_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gridsph/*.py)
+set(_copied)
+foreach(f ${GRIDSPH_PY_FILES})
+  get_filename_component(name ${f} NAME)
+  add_custom_command(OUTPUT ${GRIDSPH_PY_PACKAGE_DIR}/${name}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${f} ${GRIDSPH_PY_PACKAGE_DIR}/${name}
+                     DEPENDS ${f} VERBATIM)
+  list(APPEND _copied ${GRIDSPH_PY_PACKAGE_DIR}/${name})
+endforeach()
+add_custom_target(gridsph_python_files ALL DEPENDS ${_copied})
+add_dependencies(_gridsph gridsph_python_files)
+
+# cmake --install: into the Python's site-packages under the install prefix (Debian's python3
+# looks in /usr/local/lib/python3.X/dist-packages for the default prefix /usr/local).
+set(GRIDSPH_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
+    CACHE STRING "Where cmake --install puts the gridsph package (relative: under CMAKE_INSTALL_PREFIX)")
+install(TARGETS _gridsph LIBRARY DESTINATION ${GRIDSPH_PYTHON_INSTALL_DIR}/gridsph COMPONENT python)
+install(FILES ${GRIDSPH_PY_FILES} DESTINATION ${GRIDSPH_PYTHON_INSTALL_DIR}/gridsph COMPONENT python)
