@@ -68,6 +68,7 @@ endif()
 # matplotlib; each gets the program's path in GRIDSPH_BIN.
 file(GLOB_RECURSE GRIDSPH_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 list(FILTER GRIDSPH_PY_TESTS EXCLUDE REGEX "/mpi/[^/]*\\.py$")  # below, with mpirun
+list(FILTER GRIDSPH_PY_TESTS EXCLUDE REGEX "/python/[^/]*\\.py$")  # below, with pytest
 foreach(py ${GRIDSPH_PY_TESTS})
   get_filename_component(name ${py} NAME_WE)
   add_test(NAME py.${name} COMMAND /usr/bin/python3 ${py})
@@ -77,6 +78,19 @@ foreach(py ${GRIDSPH_PY_TESTS})
   endif()
   set_tests_properties(py.${name} PROPERTIES TIMEOUT 900 ENVIRONMENT "${_py_env}")
 endforeach()
+
+# The Python module's tests (tests/python/test_*.py): pytest (Debian's python3-pytest), one ctest
+# test per file, importing the build tree's package (PYTHONPATH=<build>/python).
+if(TARGET _gridsph)
+  file(GLOB GRIDSPH_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(py ${GRIDSPH_PYTHON_TESTS})
+    get_filename_component(name ${py} NAME_WE)
+    add_test(NAME python.${name} COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${py}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${name} PROPERTIES TIMEOUT 600 LABELS python ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRIDSPH_BIN=$<TARGET_FILE:gridsph>;GRIDSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1")
+  endforeach()
+endif()
 
 # MPI tests (tests/mpi/test_*.py): mpirun -np 1..4 --oversubscribe, one OpenMP thread per rank.
 # OpenMPI refuses to run as root unless told (CI runs as root).
