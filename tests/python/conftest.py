@@ -7,7 +7,7 @@ import pytest
 import gridsph
 
 BIN = os.environ.get("GRIDSPH_BIN", "build/gridsph")
-SRC = os.environ.get("GRIDSPH_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+SRC = os.path.abspath(os.environ.get("GRIDSPH_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", "..")))
 A = 0.05715  # the dam break's length scale
 
 
