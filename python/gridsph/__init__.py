@@ -180,18 +180,20 @@ class Simulation:
                              "" if out is None else os.fspath(out), bool(overwrite), _resume_from)
 
     @classmethod
-    def resume(cls, path, case=None, out=None, threads=None, overwrite=False):
+    def resume(cls, path, case=None, out=None, precision=None, backend=None, threads=None, overwrite=False):
         """A simulation restored from a checkpoint file (Simulation.checkpoint, or a run folder's
         checkpoint.bin), continuing bit for bit. case: the case it was run with; None reads the
         case.toml beside the checkpoint (a run folder has one). out=DIR continues that folder's
-        files (as `gridsph run --resume DIR`; it must be the run's folder)."""
+        files (as `gridsph run --resume DIR`; it must be the run's folder). precision must be the
+        checkpoint's (an InputError says which it is); backend and threads may differ."""
         path = os.fspath(path)
         if case is None:
             stored = os.path.join(os.path.dirname(os.path.abspath(path)), "case.toml")
             if not os.path.exists(stored):
                 raise InputError(f"{path}: no case.toml beside the checkpoint: give case=")
             case = Case(stored)
-        return cls(case, threads=threads, out=out, overwrite=overwrite, _resume_from=path)
+        return cls(case, precision=precision, backend=backend, threads=threads, out=out, overwrite=overwrite,
+                   _resume_from=path)
 
     def _check_result(self):
         r = self._core.result()
@@ -232,6 +234,33 @@ class Simulation:
             if finished or chunk is None:
                 break
         return done
+
+    def _initial(self, name, a):
+        if self._core.passes > 0 or self._core.steps > 0:
+            raise InputError(f"<python>: {name}: initial conditions are set before the first step of a new run")
+        if not isinstance(a, np.ndarray):
+            a = np.asarray(a, dtype=np.float64)
+        want = (self._core.n_fluid, self.case.dim)
+        if a.dtype != np.float64:
+            raise InputError(f"<python>: {name} dtype = {a.dtype}: must be float64 (an array of shape {want})")
+        if a.shape != want:
+            raise InputError(f"<python>: {name} shape = {a.shape}: must be (n_fluid, dim) = {want}")
+        if not np.isfinite(a).all():
+            raise InputError(f"<python>: {name}: holds values that are not finite")
+        return np.ascontiguousarray(a)
+
+    def set_positions(self, position):
+        """Initial positions of the fluid particles, before the first step: a float64 array of
+        shape (n_fluid, dim), in id order, absolute coordinates (as particles() gives them). The
+        particles start at rho0 (the case's hydrostatic densities belong to its own layout).
+        With out=DIR the folder's case.toml does not hold them: a run so started is reproduced
+        by its checkpoints, not by `gridsph run` of its case."""
+        self._core.set_initial(self._initial("position", position), None)
+
+    def set_velocities(self, velocity):
+        """Initial velocities of the fluid particles, before the first step: a float64 array of
+        shape (n_fluid, dim), in id order."""
+        self._core.set_initial(None, self._initial("velocity", velocity))
 
     def checkpoint(self, path):
         """Writes the exact state as a checkpoint file (the format of checkpoint.bin) to path."""

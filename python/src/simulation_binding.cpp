@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -122,6 +123,17 @@ class SimCore {
     return d;
   }
 
+  // Rows of (n_fluid, dim) float64, C-contiguous (the Python side checks shape and dtype).
+  void set_initial(std::optional<pb::array_t<double, pb::array::c_style>> pos,
+                   std::optional<pb::array_t<double, pb::array::c_style>> vel) {
+    Busy b(busy_);
+    std::vector<double> p, v;
+    if (pos) p.assign(pos->data(), pos->data() + pos->size());
+    if (vel) v.assign(vel->data(), vel->data() + vel->size());
+    s_->set_initial_fluid(pos ? &p : nullptr, vel ? &v : nullptr);
+  }
+  long long passes() const { return s_->passes(); }
+
   void checkpoint(const std::string& path) {
     Busy b(busy_);
     s_->checkpoint(path);
@@ -178,6 +190,8 @@ void add_simulation(pb::module_& m) {
       .def("gauges", &SimCore::gauges)
       .def("measures", &SimCore::measures)
       .def("checkpoint", &SimCore::checkpoint)
+      .def("set_initial", &SimCore::set_initial, pb::arg("position").none(true), pb::arg("velocity").none(true))
+      .def_property_readonly("passes", &SimCore::passes)
       .def("result", &SimCore::result)
       .def_property_readonly("time", &SimCore::time)
       .def_property_readonly("steps", &SimCore::steps)

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 
 #include "case/case_reader.hpp"
 #include "case/input_error.hpp"
@@ -55,8 +56,14 @@ void RunSession::prepare_folder() {
 
 void RunSession::start() {
   prepare_folder();
-  const fs::path dir(opt_.out_dir);
   whole_ = build_setup(cfg_);
+  build();
+}
+
+// The solver from whole_, its outputs and measures, restored from the checkpoint when resuming.
+void RunSession::build() {
+  const fs::path dir(opt_.out_dir);
+  loop_.reset();  // it refers to what is rebuilt below
   setup_ = group_->local_setup(whole_);
   solver_ = make_solver(setup_, cfg_.run.backend, cfg_.run.precision);
   solver_->attach_exchange(group_->exchange());
@@ -82,7 +89,24 @@ void RunSession::start() {
   loop_ = std::make_unique<TimeLoop>(cfg_, opt_, *solver_, *out_, *measures_, ls_, whole_.n_fluid(), *group_);
 }
 
-bool RunSession::advance() { return loop_->advance(); }
+bool RunSession::advance() {
+  ++passes_;
+  return loop_->advance();
+}
+
+void RunSession::set_initial_fluid(const std::vector<double>* pos, const std::vector<double>* vel) {
+  if (passes_ > 0 || opt_.resume || group_->size() > 1)
+    throw std::logic_error("initial conditions can only be set on a new single-process run before its first step");
+  const size_t n = whole_.n_fluid() * size_t(whole_.dim);
+  if ((pos && pos->size() != n) || (vel && vel->size() != n))
+    throw std::invalid_argument("initial conditions need dim values for each fluid particle");
+  if (pos) {
+    whole_.fluid_pos = *pos;
+    whole_.fluid_rho.clear();
+  }
+  if (vel) whole_.fluid_vel = *vel;
+  build();
+}
 bool RunSession::ended() const { return loop_->ended(); }
 void RunSession::flush() { loop_->flush_measures(); }
 

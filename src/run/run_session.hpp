@@ -48,10 +48,18 @@ class RunSession {
   const RunMeasures& measures() const { return *measures_; }
   // Rows of the measures to their files now.
   void flush();
+  // Initial conditions from a script: before the first pass of a new single-process run, the
+  // fluid particles' positions and/or velocities (dim values per particle, in id order, absolute
+  // coordinates) replace the case's; the solver, outputs and loop are built again from them.
+  // Null leaves that field as it is. New positions take rho0 as initial density (the case's
+  // hydrostatic densities belong to its own layout). Throws std::logic_error when too late.
+  void set_initial_fluid(const std::vector<double>* pos, const std::vector<double>* vel);
+  long long passes() const { return passes_; }
 
  private:
   using Clock = std::chrono::steady_clock;
   void start();
+  void build();
   void prepare_folder();
 
   const Clock::time_point t_start_;
@@ -67,6 +75,7 @@ class RunSession {
   long long step0_ = 0;
   std::unique_ptr<TimeLoop> loop_;
   bool finished_ = false;
+  long long passes_ = 0;
 };
 
 }  // namespace gridsph

@@ -97,3 +97,44 @@ def test_the_same_in_every_thread_count():
         sim.run()
         runs.append(sim.particles()["position"])
     assert np.array_equal(runs[0], runs[1])
+
+
+def test_initial_conditions_from_python(tiny):
+    ref = gridsph.Simulation(tiny)
+    p0 = ref.particles()
+    n = ref.n_fluid
+    sim = gridsph.Simulation(tiny)
+    # The case's own state given back changes nothing.
+    sim.set_velocities(p0["velocity"][:n])
+    sim.step(20)
+    ref.step(20)
+    assert np.array_equal(sim.particles()["position"], ref.particles()["position"])
+    # A sideways push moves the column.
+    pushed = gridsph.Simulation(tiny)
+    v = np.zeros((n, 2))
+    v[:, 0] = 0.5
+    pushed.set_velocities(v)
+    pushed.step(20)
+    assert pushed.particles()["position"][:n, 0].mean() > ref.particles()["position"][:n, 0].mean() + 1e-4
+    # Positions: the column shifted up by a tenth of dx falls from there.
+    lifted = gridsph.Simulation(tiny)
+    pos = p0["position"][:n].copy()
+    pos[:, 1] += 0.1 * tiny["resolution.dx"]
+    lifted.set_positions(pos)
+    assert np.array_equal(lifted.particles()["position"][:n], pos)
+    lifted.step(5)
+
+
+def test_initial_conditions_are_checked(tiny):
+    sim = gridsph.Simulation(tiny)
+    n = sim.n_fluid
+    with pytest.raises(gridsph.InputError, match=r"shape = \(3, 2\)"):
+        sim.set_velocities(np.zeros((3, 2)))
+    with pytest.raises(gridsph.InputError, match="dtype = float32"):
+        sim.set_velocities(np.zeros((n, 2), dtype=np.float32))
+    with pytest.raises(gridsph.InputError, match="not finite"):
+        sim.set_positions(np.full((n, 2), np.nan))
+    sim.set_velocities([[0.0, 0.0]] * n)  # a list is taken as float64
+    sim.step(1)
+    with pytest.raises(gridsph.InputError, match="before the first step"):
+        sim.set_velocities(np.zeros((n, 2)))
