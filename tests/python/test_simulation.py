@@ -138,3 +138,24 @@ def test_initial_conditions_are_checked(tiny):
     sim.step(1)
     with pytest.raises(gridsph.InputError, match="before the first step"):
         sim.set_velocities(np.zeros((n, 2)))
+
+
+def test_measures_as_arrays_and_as_csv(tmp_path):
+    from conftest import SRC
+    case = gridsph.Case(os.path.join(SRC, "cases", "hydrostatic_tank_2d.toml"))
+    case["time.t_end"] = 0.01
+    case["time.frame_every"] = 0
+    sim = gridsph.Simulation(case, threads=1, out=tmp_path / "run")
+    counts = []
+    sim.run(every=20, callback=lambda s: counts.append(sum(len(t["t"]) for t in s.measures().values())))
+    assert counts == sorted(counts) and counts[0] < counts[-1]  # they grow while it runs
+    m = sim.measures()
+    files = sorted(f[:-4] for f in os.listdir(tmp_path / "run" / "measure"))
+    assert sorted(m) == files and files
+    for name, table in m.items():
+        lines = open(tmp_path / "run" / "measure" / f"{name}.csv").read().splitlines()
+        assert lines[0].split(",") == list(table)
+        rows = np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
+        assert rows.shape == (len(table["t"]), len(table))
+        for c, col in enumerate(table):
+            assert np.array_equal(rows[:, c], table[col], equal_nan=True), (name, col)
