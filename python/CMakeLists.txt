@@ -8,6 +8,17 @@ gridsph_warnings(_gridsph)
 set(GRIDSPH_PY_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/gridsph)
 set_target_properties(_gridsph PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRIDSPH_PY_PACKAGE_DIR})
 
+# The same module with the CUDA backend compiled against the emulated device (src/cuda/emu): the
+# tests run the cuda backend behind the Python API without a GPU. A test configuration, never
+# installed.
+if(TARGET gridsph_cuda_emu)
+  pybind11_add_module(_gridsph_emulated ${GRIDSPH_PY_SOURCES})
+  target_compile_definitions(_gridsph_emulated PRIVATE GRIDSPH_PY_MODULE=_gridsph_emulated)
+  target_link_libraries(_gridsph_emulated PRIVATE gridsph_lib gridsph_cuda_emu)
+  gridsph_warnings(_gridsph_emulated)
+  set_target_properties(_gridsph_emulated PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRIDSPH_PY_PACKAGE_DIR})
+endif()
+
 # The package's Python files, copied next to the extension at build time.
 file(GLOB GRIDSPH_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gridsph/*.py)
 set(_copied)
@@ -20,6 +31,9 @@ foreach(f ${GRIDSPH_PY_FILES})
 endforeach()
 add_custom_target(gridsph_python_files ALL DEPENDS ${_copied})
 add_dependencies(_gridsph gridsph_python_files)
+if(TARGET _gridsph_emulated)
+  add_dependencies(_gridsph_emulated gridsph_python_files)
+endif()
 
 # cmake --install: into the Python's site-packages under the install prefix (Debian's python3
 # looks in /usr/local/lib/python3.X/dist-packages for the default prefix /usr/local).

@@ -15,7 +15,11 @@ import os
 
 import numpy as np
 
-from ._gridsph import BackendUnavailable, CaseCore, InputError, SimCore, __version__
+if os.environ.get("GRIDSPH_PYTHON_DEVICE") == "emulated":
+    # A test configuration (python/CMakeLists.txt): the cuda backend on the emulated device.
+    from ._gridsph_emulated import BackendUnavailable, CaseCore, InputError, SimCore, __version__
+else:
+    from ._gridsph import BackendUnavailable, CaseCore, InputError, SimCore, __version__
 
 __all__ = ["Case", "Simulation", "InputError", "SimulationError", "BackendUnavailable", "__version__"]
 

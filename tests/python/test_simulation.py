@@ -80,6 +80,7 @@ def test_bit_identical_to_the_program(tmp_path):
     case = gridsph.Case.builtin()
     case["time.t_end"] = 0.03
     sim = gridsph.Simulation(case, precision="grid", threads=1, out=py)
+    assert sim.out == str(py)
     sim.run()
     frames = sorted(os.listdir(cli / "frames"))
     assert frames == sorted(os.listdir(py / "frames")) and len(frames) >= 2
