@@ -76,3 +76,22 @@ def test_ctrl_c_raises_keyboard_interrupt_with_the_state_intact(tmp_path):
     same(final_state(sim), ref)
     back.run()
     same(final_state(back), ref)
+
+
+def test_resumed_measures_continue_the_uninterrupted_ones(tmp_path):
+    from conftest import SRC
+    case = gridsph.Case(os.path.join(SRC, "cases", "hydrostatic_tank_2d.toml"))
+    case["time.t_end"] = 0.01
+    ref = gridsph.Simulation(case, threads=1)
+    ref.run()
+    sim = gridsph.Simulation(case, threads=1)
+    sim.step(37)
+    sim.checkpoint(tmp_path / "c.bin")
+    back = gridsph.Simulation.resume(tmp_path / "c.bin", case=case, threads=1)
+    back.run()
+    before, after, whole = sim.measures(), back.measures(), ref.measures()
+    assert whole and sorted(after) == sorted(whole)
+    for name, table in whole.items():
+        for col, values in table.items():
+            joined = np.concatenate([before[name][col], after[name][col]])
+            assert np.array_equal(joined, values, equal_nan=True), (name, col, len(joined), len(values))
