@@ -1,7 +1,14 @@
 # import gridsph: the package python/gridsph (pure Python) with the extension _gridsph beside it,
 # both put in <build>/python/gridsph, so that PYTHONPATH=<build>/python imports the build tree.
+# The bindings are compiled once (an object library) and linked into each module; only
+# module.cpp, which names the module, is compiled per module.
 file(GLOB GRIDSPH_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-pybind11_add_module(_gridsph ${GRIDSPH_PY_SOURCES})
+list(REMOVE_ITEM GRIDSPH_PY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/module.cpp)
+add_library(gridsph_py_objects OBJECT ${GRIDSPH_PY_SOURCES})
+target_link_libraries(gridsph_py_objects PUBLIC pybind11::module pybind11::lto gridsph_lib)
+set_target_properties(gridsph_py_objects PROPERTIES CXX_VISIBILITY_PRESET hidden)
+gridsph_warnings(gridsph_py_objects)
+pybind11_add_module(_gridsph src/module.cpp $<TARGET_OBJECTS:gridsph_py_objects>)
 # Its backend as the program's: the CUDA one, or the stand-in that reports "no CUDA backend".
 target_link_libraries(_gridsph PRIVATE gridsph_lib ${GRIDSPH_CUDA_BACKEND})
 gridsph_warnings(_gridsph)
@@ -12,7 +19,7 @@ set_target_properties(_gridsph PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRIDSPH_PY_
 # tests run the cuda backend behind the Python API without a GPU. A test configuration, never
 # installed.
 if(TARGET gridsph_cuda_emu)
-  pybind11_add_module(_gridsph_emulated ${GRIDSPH_PY_SOURCES})
+  pybind11_add_module(_gridsph_emulated src/module.cpp $<TARGET_OBJECTS:gridsph_py_objects>)
   target_compile_definitions(_gridsph_emulated PRIVATE GRIDSPH_PY_MODULE=_gridsph_emulated)
   target_link_libraries(_gridsph_emulated PRIVATE gridsph_lib gridsph_cuda_emu)
   gridsph_warnings(_gridsph_emulated)
