@@ -77,10 +77,11 @@ if(GRIDSPH_PYTHON AND NOT pybind11_FOUND)
 endif()
 # A Python extension is a shared library: every library it links (gridsph_lib, the CUDA backend
 # or its stand-in) is compiled position-independent. The program links the same objects, so the
-# program and the module compute with the very same code (bit-identical results).
-if(GRIDSPH_PYTHON)
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-endif()
+# program and the module compute with the very same code (bit-identical results). On in every
+# build, with or without the module: the quick start's build (scripts/build.sh --program, before
+# the tests' packages bring pybind11) and the tests' build then share the same objects in build/
+# instead of compiling everything again (its cost on the program's speed was not measurable).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 message(STATUS "gridsph: Python module (GRIDSPH_PYTHON) ${GRIDSPH_PYTHON}")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

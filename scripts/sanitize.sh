@@ -31,7 +31,7 @@ if command -v ccache >/dev/null 2>&1; then
 fi
 t0=$(date +%s)
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-  -DGRIDSPH_SANITIZE=ON -DGRIDSPH_CUDA=OFF -DGRIDSPH_VIEW=OFF -DGRIDSPH_MPI=OFF -DGRIDSPH_HDF5=OFF -DGRIDSPH_BENCH=OFF \
+  -DGRIDSPH_SANITIZE=ON -DGRIDSPH_CUDA=OFF -DGRIDSPH_VIEW=OFF -DGRIDSPH_MPI=OFF -DGRIDSPH_HDF5=OFF -DGRIDSPH_PYTHON=OFF -DGRIDSPH_BENCH=OFF \
   "${launcher[@]}" >/dev/null
 # Only the test programs (the CLI tests need the program too: a dependency of gridsph_tests).
 cmake --build build-sanitize -j "$(nproc)" --target gridsph_tests gridsph_tests_emu gridsph_emu_runtime_tests
