@@ -187,9 +187,22 @@ struct SinglePolicy : AbsolutePolicy<float, float, float> {
   static constexpr int cpu_lanes = 8;
 };
 // The paper's method: cell + float offset, pair vector in double, velocity in double, rest float.
+// grid's chunk width: 16 lanes where the compiler has AVX-512's 32 vector registers (the EPYC
+// machines with AVX-512 measured 6.6 M against 5.9 M particle-steps/s with 8), 8 on AVX2 CPUs,
+// where 16 lanes of a double pair vector are four 256-bit registers a value and GCC compiles a
+// chunk as a loop of two halves with its constants spilled to the stack (Zen 3, dsph2d, 1
+// thread: grid took 1.39x double's time with 16 lanes, 1.05x with 8). GRIDSPH_GRID_LANES=8|16
+// on the compiler's command line overrides it, for measurements.
+#ifndef GRIDSPH_GRID_LANES
+#if defined(__AVX512F__)
+#define GRIDSPH_GRID_LANES 16
+#else
+#define GRIDSPH_GRID_LANES 8
+#endif
+#endif
 struct GridPolicy : CellRelativePolicy<double, double> {
   static constexpr const char* name = "grid";
-  static constexpr int cpu_lanes = 16;
+  static constexpr int cpu_lanes = GRIDSPH_GRID_LANES;
 };
 // Beyond the paper: the same cell + float offset storage and double velocity, but the pair vector
 // in float too, so the inner loop has no double arithmetic at all (for GPUs with slow FP64).
