@@ -123,6 +123,13 @@ gridsph_warnings(gridsph_lib)
 if(GRIDSPH_MARCH)
   target_compile_options(gridsph_lib PUBLIC $<$<COMPILE_LANGUAGE:CXX>:${GRIDSPH_MARCH}>)
 endif()
+# bench and run.json name the build's host code (src/run/cpu_facts.cpp).
+if(GRIDSPH_MARCH)
+  set(_host_arch "${GRIDSPH_MARCH}")
+else()
+  set(_host_arch "the compiler's default target")
+endif()
+set_source_files_properties(src/run/cpu_facts.cpp PROPERTIES COMPILE_DEFINITIONS "GRIDSPH_HOST_ARCH=\"${_host_arch}\"")
 # sqrt without errno and FP ops without trap semantics: the compiler may then inline square roots
 # and if-convert the kernel's branches (measured: the neighbour loops ~1.5x faster). Neither flag
 # changes a rounded result: no reassociation, no fast-math.

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "case/builtin_cases.hpp"
+#include "run/cpu_facts.hpp"
 #include "case/case_limits.hpp"
 #include "case/case_reader.hpp"
 #include "case/particle_builder.hpp"
@@ -236,6 +237,7 @@ nlohmann::json bench_json(const BenchResult& r) {
   j["backend"] = r.backend;
   j["threads"] = r.threads;
   j["dim"] = r.dim;
+  if (r.backend == "cpu") j["cpu"] = cpu_facts_json(cpu_facts());
   j["seconds"] = r.seconds;
   j["steps_per_s"] = r.steps_per_s();
   j["particle_steps_per_s"] = r.particle_steps_per_s();
@@ -274,6 +276,7 @@ nlohmann::json bench_json_all(const std::vector<BenchResult>& rs) {
   j["backend"] = f.backend;
   j["threads"] = f.threads;
   j["dim"] = f.dim;
+  if (f.backend == "cpu") j["cpu"] = cpu_facts_json(cpu_facts());
   j["dx"] = f.dx;
   j["h"] = f.h;
   j["h_factor"] = f.h_factor;
@@ -302,6 +305,7 @@ std::string format_bench(const BenchResult& r) {
   std::string s;
   s += fmt::format("bench       {} ({}D), precision {}, backend {}, {} threads\n", r.case_name, r.dim, r.precision,
                    r.backend, r.threads);
+  if (r.backend == "cpu") s += fmt::format("cpu         {}\n", format_cpu_facts(cpu_facts()));
   s += fmt::format("scheme      {}\n", r.scheme);
   s += fmt::format("particles   {} fluid + {} boundary = {}\n", r.n_fluid, r.n_boundary, r.particles());
   s += fmt::format("resolution  dx = {:.6g} m, h = {:.6g} m (h/dx = {:.4g})\n", r.dx, r.h, r.h_factor);

@@ -6,6 +6,7 @@
 
 #include "case/scheme_keys.hpp"
 #include "io/atomic_file.hpp"
+#include "run/cpu_facts.hpp"
 
 namespace gridsph {
 
@@ -21,6 +22,7 @@ void write_run_json(const std::string& dir, const CaseConfig& cfg, const SolverS
   j["scheme"] = scheme_summary(cfg.scheme);
   j["backend"] = res.backend;
   j["threads"] = res.threads;
+  if (res.backend == "cpu") j["cpu"] = cpu_facts_json(cpu_facts());
   j["parallel"] = facts.parallel;
   j["particles"] = {{"fluid", res.fluid}, {"boundary", res.boundary}, {"fluid_initial", res.fluid_initial}};
   j["h"] = setup.physics.h;

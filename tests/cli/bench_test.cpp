@@ -13,6 +13,7 @@
 #include "case/case_reader.hpp"
 #include "case/particle_builder.hpp"
 #include "case/reference_cases.hpp"
+#include "core/precision.hpp"
 #include "run/bench_runner.hpp"
 
 namespace gridsph {
@@ -115,6 +116,12 @@ TEST(Bench, BinaryPrintsOneJsonObjectLast) {
   EXPECT_EQ(j["dim"], 2);
   EXPECT_NEAR(j["particles"].get<double>() / 3000.0, 1.0, 0.05);
   EXPECT_NE(out.find("particle-steps/s"), std::string::npos);
+  // The CPU it ran on and the code path chosen for it, as the solver compiled it.
+  ASSERT_TRUE(j.contains("cpu")) << j.dump();
+  EXPECT_EQ(j["cpu"]["chunk_lanes"]["grid"], GridPolicy::cpu_lanes);
+  EXPECT_EQ(j["cpu"]["chunk_lanes"]["double"], DoublePolicy::cpu_lanes);
+  EXPECT_FALSE(j["cpu"]["code"].get<std::string>().empty());
+  EXPECT_NE(out.find("\ncpu         "), std::string::npos) << out;
 }
 
 TEST(Bench, BinaryAllModesAndHFactor) {
