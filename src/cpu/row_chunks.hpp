@@ -23,6 +23,15 @@
 // count.
 #include "core/hd.hpp"
 
+// Region markers for llvm-mca (bench/mca/pair_loops_mca.sh compiles the row loops to assembly
+// for several CPUs with GRIDSPH_MCA_MARKERS defined and reads the marked code's predicted
+// throughput). Empty in every build of the program.
+#ifdef GRIDSPH_MCA_MARKERS
+#define GRIDSPH_MCA_MARK(text) asm volatile("# LLVM-MCA-" text)
+#else
+#define GRIDSPH_MCA_MARK(text)
+#endif
+
 namespace gridsph::cpu {
 
 // Calls pair(lane, j, valid) for j in [b, e) in chunks of W lanes, skipping the chunks where no
@@ -43,11 +52,15 @@ inline void for_row_chunks_near(int b, int e, int n, Near&& near, Pair&& pair) {
   int jb = b;
   for (; jb < e && jb + W <= n; jb += W) {
     int any = 0;  // near() must run for every lane (it fills the lane's data): no short circuit
+    GRIDSPH_MCA_MARK("BEGIN near");
 #pragma omp simd reduction(| : any)
     for (int l = 0; l < W; ++l) any |= int(near(l, jb + l)) & int(jb + l < e);
+    GRIDSPH_MCA_MARK("END near");
     if (!any) continue;
+    GRIDSPH_MCA_MARK("BEGIN pair");
 #pragma omp simd
     for (int l = 0; l < W; ++l) pair(l, jb + l, jb + l < e);
+    GRIDSPH_MCA_MARK("END pair");
   }
   for (int j = jb; j < e; ++j)
     if (near(j - jb, j)) pair(j - jb, j, true);  // e - jb < W here
