@@ -142,5 +142,8 @@ if(GRIDSPH_CARRY_TEST)
   endif()
   add_test(NAME device.gpu_carry COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/device/check_gpu_carry.sh
                                          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/carry-test)
-  set_tests_properties(device.gpu_carry PROPERTIES TIMEOUT 3600 LABELS carry RUN_SERIAL TRUE)
+  # Not alone at the end, where it took 556 s of a cold CI run with a core often idle (configure,
+  # links, the bundle's checks run on one core): it starts first (COST) and runs beside the
+  # one-thread tests. Its build is nice'd (scripts/gpu_carry.sh), so they keep their pace.
+  set_tests_properties(device.gpu_carry PROPERTIES TIMEOUT 3600 LABELS carry COST 10000)
 endif()
