@@ -149,15 +149,15 @@ inline void density_half_with(int i, const CellRows<D>& rows, const FluidView<P,
   const Real far = Real(4) * kern.support2;
   Real mine[W] = {};
   Real lane_r2[W];  // per lane: r^2 of its candidate (for_row_chunks_near's first pass)
-  auto near = [&](const auto& x, const auto& cell, int l, int j) GRIDSPH_LANE_INLINE {
+  auto near = [&](const auto& x, const auto& cell, int l, int j) {
     const auto rij = P::pair_vector(pi, P::template load<D>(x, cell, j), g);
     lane_r2[l] = dot(rij, rij);
     return lane_r2[l] < kern.support2;
   };
   auto fluid = [&](int jb, int je, Real* out) {
     for_row_chunks_near<W>(
-        jb, je, f.n, [&](int l, int j) GRIDSPH_LANE_INLINE { return near(f.x, f.cell, l, j); },
-        [&](int l, int j, bool valid) GRIDSPH_LANE_INLINE {
+        jb, je, f.n, [&](int l, int j) { return near(f.x, f.cell, l, j); },
+        [&](int l, int j, bool valid) {
           const Real r2 = valid ? lane_r2[l] : far;
           const Real w = kern.w(r2);
           mine[l] += w;
@@ -169,8 +169,8 @@ inline void density_half_with(int i, const CellRows<D>& rows, const FluidView<P,
     fluid(rows.rest.begin[r], rows.rest.end[r], sum.target(rows.rest.next_layer[r]));
   for (int r = 0; r < rows.wall.count; ++r)
     for_row_chunks_near<W>(
-        rows.wall.begin[r], rows.wall.end[r], b.n, [&](int l, int j) GRIDSPH_LANE_INLINE { return near(b.x, b.cell, l, j); },
-        [&](int l, int, bool valid) GRIDSPH_LANE_INLINE {
+        rows.wall.begin[r], rows.wall.end[r], b.n, [&](int l, int j) { return near(b.x, b.cell, l, j); },
+        [&](int l, int, bool valid) {
           const Real r2 = valid ? lane_r2[l] : far;
           mine[l] += kern.w(r2);
         });
@@ -205,7 +205,7 @@ inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
   // for_row_chunks_near's first pass: whether a candidate is within reach (the pair loop then
   // computes its pair vector again: keeping it per lane left one instance unvectorised)
   const Real fluid_reach2 = k.kernel.support2, wall_reach2 = gmax(k.kernel.support2, k.wall.r0sq);
-  auto near = [&](const auto& x, const auto& cell, int j, Real reach2) GRIDSPH_LANE_INLINE {
+  auto near = [&](const auto& x, const auto& cell, int j, Real reach2) {
     const auto rij = P::pair_vector(me.pos, P::template load<D>(x, cell, j), g);
     return dot(rij, rij) < reach2;
   };
@@ -213,8 +213,8 @@ inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
     Real* out[D];
     for (int d = 0; d < D; ++d) out[d] = acc[d].target(next_layer);
     Real* const out_mu = mu.target(next_layer);
-    for_row_chunks_near<W>(jb, je, f.n, [&](int, int j) GRIDSPH_LANE_INLINE { return near(f.x, f.cell, j, fluid_reach2); },
-                           [&](int l, int j, bool valid) GRIDSPH_LANE_INLINE {
+    for_row_chunks_near<W>(jb, je, f.n, [&](int, int j) { return near(f.x, f.cell, j, fluid_reach2); },
+                           [&](int l, int j, bool valid) {
       const auto rij = P::pair_vector(me.pos, P::template load<D>(f.x, f.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       Real vr = Real(0);
@@ -234,8 +234,8 @@ inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
     fluid(rows.rest.begin[r], rows.rest.end[r], rows.rest.next_layer[r]);
   for (int r = 0; r < rows.wall.count; ++r)
     for_row_chunks_near<W>(rows.wall.begin[r], rows.wall.end[r], b.n,
-                           [&](int, int j) GRIDSPH_LANE_INLINE { return near(b.x, b.cell, j, wall_reach2); },
-                           [&](int l, int j, bool valid) GRIDSPH_LANE_INLINE {
+                           [&](int, int j) { return near(b.x, b.cell, j, wall_reach2); },
+                           [&](int l, int j, bool valid) {
       const auto rij = P::pair_vector(me.pos, P::template load<D>(b.x, b.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       Real vr = Real(0);
