@@ -138,8 +138,14 @@ struct Split {
 // Density sums, eq. (6) without the mass and the self term: afterwards own[i] + from_prev[i] is
 // sum_{j != i} W(r_ij) over fluid and boundary neighbours. Both must be zero on entry.
 // K: the kernel (the paper's cubic spline, or any of core/physics/kernel_list.hpp).
+// flatten (here and on force_half): every call inside, the row loops' lane lambdas and the pair
+// physics, is inlined into this function, whether or not it is inlined into its caller. In 3D
+// GCC left it out of line, and its chunk loops then ran scalar: flattened, dsph3d (30,000
+// particles, 1 thread, Zen 3) took 1.44 s instead of 2.01 in double, 1.30 instead of 1.97 in
+// single, 2.49 instead of 3.25 in grid; 2D is unchanged. Forcing the lane lambdas inline
+// instead (always_inline) made 2D 1.9x slower. Bit-identical either way (no FMA contraction).
 template <class P, int D, class K>
-inline void density_half_with(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
+__attribute__((flatten)) inline void density_half_with(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
                               Split<typename P::Real> sum, const BoundaryView<P, D>& b,
                               const GridFrame<D>& g, const K& kernel) {
   using Real = typename P::Real;
@@ -190,7 +196,7 @@ inline void density_half(int i, const CellRows<D>& rows, const FluidView<P, D>& 
 // mu.from_prev[i]) the largest |mu_ij|. All must be zero on entry. pr and c: p / rho^2 and
 // sound speed per particle.
 template <class P, int D>
-inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
+__attribute__((flatten)) inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
                        const typename P::Real* pr, const typename P::Real* c,
                        const Split<typename P::Real> (&acc)[D], Split<typename P::Real> mu,
                        const BoundaryView<P, D>& b, const GridFrame<D>& g,
