@@ -165,6 +165,16 @@ if(GRIDSPH_HDF5)
   set_source_files_properties(src/io/vtkhdf_writer.cpp src/io/vtkhdf_reader.cpp
                               PROPERTIES COMPILE_DEFINITIONS GRIDSPH_HAVE_HDF5=1)
 endif()
+# Mesh geometry ([[geometry]] in a case: STL, OBJ, PLY) read through Debian's libassimp-dev; a
+# build without it still reads every other case, and a [[geometry]] part says why it cannot.
+pkg_check_modules(ASSIMP QUIET IMPORTED_TARGET assimp)
+option(GRIDSPH_ASSIMP "Read mesh files for [[geometry]] parts (needs libassimp-dev)" ${ASSIMP_FOUND})
+if(GRIDSPH_ASSIMP AND NOT ASSIMP_FOUND)
+  message(FATAL_ERROR "GRIDSPH_ASSIMP is on but Assimp was not found (apt-get install libassimp-dev)")
+endif()
+add_subdirectory(src/geometry)
+target_link_libraries(gridsph_lib PUBLIC gridsph_geometry)
+message(STATUS "gridsph: mesh geometry (GRIDSPH_ASSIMP) ${GRIDSPH_ASSIMP}")
 message(STATUS "gridsph: MPI (GRIDSPH_MPI) ${GRIDSPH_MPI}")
 message(STATUS "gridsph: HDF5 frames (GRIDSPH_HDF5) ${GRIDSPH_HDF5} ${HDF5_MODULE_NAME}")
 message(STATUS "gridsph: live view (GRIDSPH_VIEW) ${GRIDSPH_VIEW}")

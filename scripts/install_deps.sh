@@ -4,7 +4,8 @@
 #                                            (the quick start): compilers, its libraries, the
 #                                            live view (GLFW, libepoxy, Dear ImGui, stb, Mesa's
 #                                            EGL and software renderer for headless screenshots),
-#                                            MPI and parallel HDF5 (HDF5 frames), matplotlib for
+#                                            MPI and parallel HDF5 (HDF5 frames), Assimp (mesh
+#                                            files in cases: [[geometry]]), matplotlib for
 #                                            `gridsph compare`'s figures, and ccache
 #                                            (scripts/build.sh uses it for every build)
 #   bash scripts/install_deps.sh             all of the above, and what the tests and benchmarks
@@ -21,7 +22,7 @@ set -euo pipefail
 program=(cmake ninja-build g++ pkg-config
          libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
          libglfw3-dev libepoxy-dev libimgui-dev libstb-dev libegl-dev libgl1-mesa-dri libegl-mesa0
-         libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
+         libopenmpi-dev openmpi-bin libhdf5-openmpi-dev libassimp-dev
          python3-matplotlib ccache)
 tests=(libgtest-dev libgmock-dev libbenchmark-dev
        python3-vtk9 hdf5-tools xvfb xauth xdotool

@@ -1,0 +1,19 @@
+#pragma once
+// Mesh files -> TriangleMesh, through Assimp (Debian's libassimp-dev): STL (ASCII and binary),
+// OBJ and PLY, and whatever else Assimp reads. Polygons are triangulated, every mesh of the file
+// is merged into one soup, and vertices with bit-equal coordinates are welded so that the
+// topology checks (geometry/mesh_checks) see the seams between triangles.
+#include <string>
+
+#include "geometry/triangle_mesh.hpp"
+
+namespace gridsph::geometry {
+
+// Whether this build reads meshes (Assimp was found when it was configured).
+bool mesh_reading_available();
+
+// Throws MeshError: file missing or unreadable, not a mesh Assimp knows, no triangle, a
+// coordinate that is not finite; or, in a build without Assimp, that meshes cannot be read.
+TriangleMesh read_mesh(const std::string& path);
+
+}  // namespace gridsph::geometry
