@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "case/geometry_parts.hpp"
 #include "case/particle_builder.hpp"
 #include "io/vtk_writer.hpp"
 #include "commands.hpp"
@@ -87,6 +88,53 @@ void write_normals(const std::string& path, const SolverSetup& s) {
   fmt::print("normals     {} wall particles -> {}\n", m, path);
 }
 
+// Each [[geometry]] part: what it made, its particles' volume (n dx^3) against the mesh's own.
+// For a fluid part the two agree to the lattice's resolution of the surface; a wall's
+// particles fill only its layers, a void's are the particles it removed.
+void print_parts(const std::vector<GeometryPartReport>& parts) {
+  if (parts.empty()) return;
+  fmt::print("geometry    {} part{}:\n", parts.size(), parts.size() == 1 ? "" : "s");
+  fmt::print("  {:<16} {:<6} {:>10} {:>11} {:>13} {:>13} {:>9} {:>8}\n", "name", "role", "triangles", "particles",
+             "particle m^3", "mesh m^3", "fill/mesh", "seconds");
+  for (const GeometryPartReport& p : parts) {
+    const std::string ratio = p.role == "fluid" && p.mesh_volume > 0
+                                  ? fmt::format("{:+.3f} %", 100.0 * (p.particle_volume / p.mesh_volume - 1))
+                                  : std::string("-");
+    fmt::print("  {:<16} {:<6} {:>10} {:>11} {:>13.6g} {:>13.6g} {:>9} {:>8.3f}\n", p.name, p.role, p.triangles,
+               p.particles, p.particle_volume, p.mesh_volume, ratio, p.seconds);
+  }
+}
+
+// Every particle of the case for ParaView: "type" 0 fluid, 1 wall; the walls' "normal" (the
+// vector to the surface, mDBC's) and its unit vector, zero for the fluid.
+void write_preview(const std::string& path, const SolverSetup& s) {
+  const int D = s.dim;
+  const size_t nf = s.n_fluid(), nb = s.n_boundary(), n = nf + nb;
+  std::vector<double> pos(3 * n, 0.0);
+  PointArray type{"type", 1, std::vector<double>(n, 0.0)}, normal{"normal", 3, std::vector<double>(3 * n, 0.0)},
+      unit{"unit_normal", 3, std::vector<double>(3 * n, 0.0)};
+  for (size_t i = 0; i < nf; ++i)
+    for (int d = 0; d < D; ++d) pos[3 * i + d] = s.fluid_pos[i * D + d];
+  for (size_t i = 0; i < nb; ++i) {
+    const size_t k = nf + i;
+    type.values[k] = 1;
+    double nn = 0;
+    for (int d = 0; d < D; ++d) {
+      pos[3 * k + d] = s.boundary_pos[i * D + d];
+      const double v = s.boundary_normal.empty() ? 0.0 : s.boundary_normal[i * D + d];
+      normal.values[3 * k + d] = v;
+      nn += v * v;
+    }
+    for (int d = 0; d < D; ++d) unit.values[3 * k + d] = nn > 0 ? normal.values[3 * k + d] / std::sqrt(nn) : 0.0;
+  }
+  try {
+    write_points_vtp(path, pos, {type, normal, unit});
+  } catch (const std::exception& e) {
+    bad_option("--preview", path, e.what());
+  }
+  fmt::print("preview     {} fluid + {} wall particles -> {}\n", nf, nb, path);
+}
+
 }  // namespace
 
 void add_check_command(CLI::App& app) {
@@ -102,11 +150,15 @@ void add_check_command(CLI::App& app) {
   auto normals = std::make_shared<std::string>();
   cmd->add_option("--normals", *normals,
                   "Write the wall particles' normals (mDBC's, from the geometry) to this .vtp for ParaView");
-  cmd->callback([path, sets, ranks, normals] {
+  auto preview = std::make_shared<std::string>();
+  cmd->add_option("--preview", *preview,
+                  "Write every particle (type 0 fluid, 1 wall) with the walls' normals to this .vtp for ParaView");
+  cmd->callback([path, sets, ranks, normals, preview] {
     refuse_under_mpirun("check");
     check_at_least("--ranks", *ranks, 1);
     const CaseConfig cfg = load_case(*path, *sets);
-    const SolverSetup setup = build_setup(cfg);
+    std::vector<GeometryPartReport> parts;
+    const SolverSetup setup = build_setup(cfg, &parts);
     // The solver's own storage figure, from a solver built on the CPU for this case.
     const auto solver = make_solver(setup, "cpu", cfg.run.precision);
     const CaseSummary s = summarize(cfg, setup, solver->bytes_per_particle());
@@ -132,8 +184,10 @@ void add_check_command(CLI::App& app) {
       fmt::print("measure     {} ({}, {}): measure/{}.csv, {} columns\n", m.common.name, kind[m.kind], rate,
                  m.common.name, m.columns.size());
     }
+    print_parts(parts);
     if (*ranks) print_decomposition(setup, int(**ranks));
     if (!normals->empty()) write_normals(*normals, setup);
+    if (!preview->empty()) write_preview(*preview, setup);
   });
 }
 

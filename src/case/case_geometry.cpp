@@ -24,6 +24,10 @@ double lattice_count(double lo, double hi, double dx) { return lattice_count(lo,
 
 int tank_layers(const CaseConfig& c) {
   if (c.tank && c.tank->layers > 0) return c.tank->layers;
+  return support_layers(c);
+}
+
+int support_layers(const CaseConfig& c) {
   // support/dx = support_factor * h_factor (the kernel's support: 2h or 3h); a relative hair
   // keeps 2*1.5 = 3 from becoming 4 through rounding.
   return int(std::ceil(kernel_support_factor(c.scheme.kernel) * c.h_factor * (1 - 1e-12)));

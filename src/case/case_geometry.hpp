@@ -18,6 +18,9 @@ double lattice_count(double lo, int first, double hi, double dx);
 // scheme's kernel's (2h, or 3h for the quintic): enough to fill the kernel support of a fluid
 // particle at the wall.
 int tank_layers(const CaseConfig& c);
+// ceil(support/dx): the layers a wall needs to fill the kernel support (a [[geometry]] wall's
+// default).
+int support_layers(const CaseConfig& c);
 
 // Particles the case will have, from box volumes / dx^dim, before any is generated (fluid
 // overlaps and removals near walls not subtracted, so it is an upper estimate).

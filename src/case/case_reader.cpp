@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -18,6 +19,7 @@
 #include "case/case_limits.hpp"
 #include "case/case_overrides.hpp"
 #include "case/case_schema.hpp"
+#include "case/geometry_parts.hpp"
 #include "case/scheme_keys.hpp"
 #include "case/table_view.hpp"
 #include "case/toml_context.hpp"
@@ -173,11 +175,61 @@ void read_gauges(const TomlContext& ctx, const toml::table& root, CaseConfig& c)
   }
 }
 
+// [[geometry]] parts: their keys (the meshes themselves are loaded by check_geometry).
+void read_geometry(const TomlContext& ctx, const toml::table& root, CaseConfig& c) {
+  std::set<std::string> names;
+  for (const View& g : sections(ctx, root, "geometry")) {
+    GeometrySpec s;
+    g.require("file");
+    s.file = g.string("file", "");
+    g.check(!s.file.empty(), "file", "must name a mesh file (STL, OBJ or PLY)");
+    g.check(c.dim == 3, "file", "a mesh part needs a 3D case (case.dimension = 3)");
+    std::filesystem::path p(s.file);
+    if (p.is_relative()) p = std::filesystem::path(ctx.file).parent_path() / p;  // next to the case file
+    s.path = std::filesystem::absolute(p).lexically_normal().string();
+    s.role = g.string("role", s.role);
+    g.check(s.role == "fluid" || s.role == "wall" || s.role == "void", "role",
+            "must be \"fluid\", \"wall\" or \"void\"");
+    s.name = g.string("name", fmt::format("geometry{}", c.geometry.size()));
+    g.check(!s.name.empty(), "name", "must not be empty");
+    g.check(names.insert(s.name).second, "name", "is used by another [[geometry]] part");
+    s.scale = g.number("scale", s.scale);
+    g.positive("scale", s.scale);
+    s.rotate = g.vec("rotate", 3, s.rotate);
+    s.translate = g.vec("translate", 3, s.translate);
+    s.layers = g.integer("layers", s.layers);
+    g.check(s.layers >= 0 && s.layers <= 64, "layers", "must be in [0, 64] (0: ceil(support/dx))");
+    g.check(s.role == "wall" || !g.has("layers"), "layers", "applies to a wall part only");
+    c.geometry.push_back(s);
+  }
+}
+
+// Each [[geometry]] mesh loaded and checked (exit 2 on a bad one, at its key); returns the
+// lattice points its bounds hold, an upper estimate of the particles it makes.
+double check_geometry_parts(const TomlContext& ctx, const toml::table& root, const CaseConfig& c) {
+  std::vector<View> views = sections(ctx, root, "geometry");
+  double n = 0;
+  for (size_t i = 0; i < c.geometry.size(); ++i) {
+    try {
+      const geometry::TriangleMesh m = load_part(c, c.geometry[i]);
+      const geometry::Bounds b = geometry::bounds(m);
+      double k = 1;
+      for (int d = 0; d < 3; ++d) k *= std::floor((b.max[d] - b.min[d]) / c.dx) + 1;
+      if (c.geometry[i].role != "void") n += k;
+    } catch (const PartError& e) {
+      views[i].fail(e.key.c_str(), e.what());
+    }
+  }
+  return n;
+}
+
 // Geometry that is valid piece by piece but not as a whole, and the memory the case would need.
 void check_geometry(const TomlContext& ctx, const toml::table& root, const CaseConfig& c) {
   std::vector<View> fluids = sections(ctx, root, "fluid");
-  if (c.fluid.empty())
-    throw InputError(ctx.file, 0, "fluid", "", "the case has no [[fluid]] box, so no fluid particle");
+  const bool mesh_fluid = std::any_of(c.geometry.begin(), c.geometry.end(), [](const GeometrySpec& g) { return g.role == "fluid"; });
+  if (c.fluid.empty() && !mesh_fluid)
+    throw InputError(ctx.file, 0, "fluid", "", "the case has no [[fluid]] box and no [[geometry]] part with role = "
+                                               "\"fluid\", so no fluid particle");
   double n_fluid = 0;
   for (size_t i = 0; i < c.fluid.size(); ++i) {
     const Box& b = c.fluid[i];
@@ -188,7 +240,7 @@ void check_geometry(const TomlContext& ctx, const toml::table& root, const CaseC
       fluids[i].fail("max", "fluid box lies outside the domain " + vec_text(c.domain.min, c.dim) + " .. " +
                                 vec_text(c.domain.max, c.dim));
   }
-  if (n_fluid == 0)
+  if (n_fluid == 0 && !mesh_fluid)
     fluids[0].fail("max", fmt::format("the fluid boxes contain no lattice point at dx = {} "
                                       "(no fluid particle; a box must be at least dx/2 wide)", c.dx));
   if (c.tank) {
@@ -214,7 +266,7 @@ void check_geometry(const TomlContext& ctx, const toml::table& root, const CaseC
       if (!why.empty()) dom.fail("periodic", fmt::format("axis {} ({}): {}", d, "xyz"[d], why));
     }
   const double cells = search_cell_count(c);
-  double n = estimate_particle_count(c);
+  double n = estimate_particle_count(c) + check_geometry_parts(ctx, root, c);
   double need = n * kBytesPerParticle + cells * 16.0, avail = available_memory_bytes();
   if (need > avail) {
     View r(ctx, section(root, "resolution"), "resolution");
@@ -267,6 +319,7 @@ CaseConfig validate(const toml::table& root, const TomlContext& ctx) {
     c.tank = t;
   }
   for (const View& w : sections(ctx, root, "wall")) c.walls.push_back(read_box(w, c.dim));
+  read_geometry(ctx, root, c);
 
   c.scheme = read_scheme(section(root, "scheme"), ctx);  // before [physics]: the preset sets defaults there
   read_physics(View(ctx, section(root, "physics"), "physics"), c);

@@ -14,6 +14,7 @@ const std::vector<SchemaSection>& case_schema() {
       {"fluid", true, {"min", "max"}},
       {"tank", false, {"min", "max", "layers", "open_top"}},
       {"wall", true, {"min", "max"}},
+      {"geometry", true, {"name", "file", "role", "scale", "rotate", "translate", "layers"}},
       {"physics", false, {"rho0", "gravity", "c0_factor", "c0", "h_max", "gamma", "alpha", "beta",
                           "phi_factor", "clamp_negative_pressure", "background_pressure", "wall_viscosity", "wall_D", "wall_r0_factor",
                           "rho_min", "rho_max"}},

@@ -42,6 +42,11 @@ std::string write_case_toml(const CaseConfig& c) {
     s += fmt::format("\n[tank]\nmin = {}\nmax = {}\nlayers = {}\nopen_top = {}\n", vec(c.tank->inner.min, D),
                      vec(c.tank->inner.max, D), c.tank->layers, boolean(c.tank->open_top));
   for (const Box& b : c.walls) s += fmt::format("\n[[wall]]\nmin = {}\nmax = {}\n", vec(b.min, D), vec(b.max, D));
+  // The mesh by its resolved (absolute) path: the written case is read from the output folder.
+  for (const GeometrySpec& g : c.geometry)
+    s += fmt::format("\n[[geometry]]\nname = {}\nfile = {}\nrole = {}\nscale = {}\nrotate = {}\ntranslate = {}\n{}",
+                     toml_quote(g.name), toml_quote(g.path), toml_quote(g.role), num(g.scale), vec(g.rotate, 3),
+                     vec(g.translate, 3), g.role == "wall" ? fmt::format("layers = {}\n", g.layers) : "");
   const PhysicsSpec& p = c.physics;
   s += fmt::format(
       "\n[physics]\nrho0 = {}\ngravity = {}\nc0_factor = {}\nc0 = {}\nh_max = {}\ngamma = {}\nalpha = {}\n"

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "case/case_limits.hpp"
+#include "case/geometry_parts.hpp"
 #include "case/input_error.hpp"
 #include "core/grid_frame.hpp"
 #include "core/kernel.hpp"
@@ -221,7 +222,7 @@ double hydrostatic_density(const std::vector<Box>& fluid, int dim, const Vec3d& 
   return rho0 * std::pow(1 + rho0 * g * depth / B, 1 / gamma);
 }
 
-SolverSetup build_setup(const CaseConfig& c) {
+SolverSetup build_setup(const CaseConfig& c, std::vector<GeometryPartReport>* parts) {
   const int D = c.dim;
   const double dx = c.dx, h = c.h_factor * dx;
   SolverSetup s;
@@ -240,6 +241,13 @@ SolverSetup build_setup(const CaseConfig& c) {
   for (size_t i = 0; i < c.walls.size(); ++i) {
     fill_box(c.walls[i], D, dx, std::vector<Box>(c.walls.begin(), c.walls.begin() + long(i)), boundary);
     for (size_t k = normal.size(); k < boundary.size(); ++k) normal.push_back(box_normal(boundary[k], c.walls[i], D, c.periodic));
+  }
+  // The mesh parts after the boxes; a case without them is built exactly as before.
+  std::vector<Box> columns = c.fluid;  // the hydrostatic columns: boxes and the mesh fluid's extents
+  if (!c.geometry.empty()) {
+    GeometryParticles g = add_geometry_parts(c, fluid, boundary, normal);
+    columns.insert(columns.end(), g.fluid_columns.begin(), g.fluid_columns.end());
+    if (parts) *parts = std::move(g.parts);
   }
   fluid = remove_near(fluid, boundary, D, 0.5 * dx);
   if (fluid.empty())
@@ -271,9 +279,9 @@ SolverSetup build_setup(const CaseConfig& c) {
   else
     p.mass = ph.rho0 / lattice_kernel_sum(D, dx, h, c.scheme.kernel);
   double hmax = ph.h_max;
-  if (hmax <= 0) {  // height of the fluid blocks along the vertical (last) axis
-    double lo = c.fluid[0].min[size_t(D - 1)], hi = c.fluid[0].max[size_t(D - 1)];
-    for (const Box& b : c.fluid) lo = std::min(lo, b.min[size_t(D - 1)]), hi = std::max(hi, b.max[size_t(D - 1)]);
+  if (hmax <= 0) {  // height of the fluid blocks (and mesh parts) along the vertical (last) axis
+    double lo = columns[0].min[size_t(D - 1)], hi = columns[0].max[size_t(D - 1)];
+    for (const Box& b : columns) lo = std::min(lo, b.min[size_t(D - 1)]), hi = std::max(hi, b.max[size_t(D - 1)]);
     hmax = hi - lo;
   }
   double g = 0;
@@ -318,7 +326,7 @@ SolverSetup build_setup(const CaseConfig& c) {
   // from the positions: fluid_rho stays empty, rho0).
   if (sc.density == DensityKind::continuity) {
     s.fluid_rho.reserve(fluid.size());
-    for (const Vec3d& q : fluid) s.fluid_rho.push_back(hydrostatic_density(c.fluid, D, q, ph.rho0, g, p.B, ph.gamma));
+    for (const Vec3d& q : fluid) s.fluid_rho.push_back(hydrostatic_density(columns, D, q, ph.rho0, g, p.B, ph.gamma));
   }
   return s;
 }

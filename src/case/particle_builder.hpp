@@ -10,8 +10,11 @@
 
 namespace gridsph {
 
-// Throws InputError when the case cannot run (no fluid particle left, no sound speed).
-SolverSetup build_setup(const CaseConfig& c);
+struct GeometryPartReport;  // case/geometry_parts.hpp
+
+// Throws InputError when the case cannot run (no fluid particle left, no sound speed). `parts`,
+// when given, receives what each [[geometry]] part added (for `gridsph check`).
+SolverSetup build_setup(const CaseConfig& c, std::vector<GeometryPartReport>* parts = nullptr);
 
 // Sum over the infinite dx-lattice in `dim` dimensions of W(|k dx|), W the kernel of that kind
 // (summed over its support, 2h or 3h). A full lattice of particles of mass m has summation

@@ -27,6 +27,20 @@ struct TankSpec {
   bool open_top = true;
 };
 
+// A [[geometry]] part: a closed triangle mesh (STL, OBJ, PLY) placed in the case frame by
+// p' = R(scale p) + translate, R rotating about x, then y, then z (degrees). Filled on the
+// lattice domain.min + (i + 0.5) dx (case/geometry_parts.hpp).
+struct GeometrySpec {
+  std::string name;            // for messages and `gridsph check`; default "geometry<i>"
+  std::string file;            // as written in the case file
+  std::string path;            // file, relative to the case file's folder when not absolute
+  std::string role = "fluid";  // fluid: lattice points inside | wall: layers inside the solid | void: removes particles
+  double scale = 1;
+  Vec3d rotate{0, 0, 0};       // [degrees]
+  Vec3d translate{0, 0, 0};    // [m]
+  int layers = 0;              // walls: layers of dx on the solid side; 0: ceil(support/dx), as for the tank
+};
+
 struct ProbeSpec {
   std::string name;  // column "p_<name>" in gauges.csv
   Vec3d position{0, 0, 0};  // case frame [m]
@@ -120,6 +134,7 @@ struct CaseConfig {
   std::vector<Box> fluid;
   std::optional<TankSpec> tank;
   std::vector<Box> walls;      // extra boundary blocks, filled with boundary particles
+  std::vector<GeometrySpec> geometry;  // [[geometry]] mesh parts (3D only), after the boxes
   PhysicsSpec physics;
   SchemeSpec scheme;
   TimeSpec time;

@@ -1,0 +1,161 @@
+#include "case/geometry_parts.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "case/case_geometry.hpp"
+#include "case/input_error.hpp"
+#include "geometry/lattice_fill.hpp"
+#include "geometry/mesh_checks.hpp"
+#include "geometry/mesh_inside.hpp"
+#include "geometry/mesh_reader.hpp"
+#include "geometry/mesh_transform.hpp"
+
+namespace gridsph {
+
+namespace {
+
+std::string point_text(const geometry::P3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p[0], p[1], p[2]); }
+
+bool in_box(const Vec3d& p, const Box& b) {  // half-open, as the box fill
+  for (int d = 0; d < 3; ++d)
+    if (p[d] < b.min[d] || p[d] >= b.max[d]) return false;
+  return true;
+}
+
+// Keeps the points (and their normals, when given) for which keep(p) holds; returns how many went.
+template <class Keep>
+size_t keep_if(std::vector<Vec3d>& pts, std::vector<Vec3d>* normals, Keep&& keep) {
+  size_t w = 0;
+  for (size_t i = 0; i < pts.size(); ++i)
+    if (keep(pts[i])) {
+      pts[w] = pts[i];
+      if (normals) (*normals)[w] = (*normals)[i];
+      ++w;
+    }
+  const size_t gone = pts.size() - w;
+  pts.resize(w);
+  if (normals) normals->resize(w);
+  return gone;
+}
+
+}  // namespace
+
+Vec3d geometry_lattice_origin(const CaseConfig& c) { return c.domain.min; }
+
+geometry::TriangleMesh load_part(const CaseConfig& c, const GeometrySpec& g) {
+  geometry::TriangleMesh m;
+  try {
+    m = geometry::read_mesh(g.path);
+  } catch (const geometry::MeshError& e) {
+    throw PartError("file", fmt::format("{}: {}", g.path, e.what()));
+  }
+  geometry::place(m, geometry::Placement{g.scale, g.rotate, g.translate});
+  // Every role needs an inside: the fill counts crossings of the surface.
+  const geometry::OpenEdges open = geometry::open_edges(m);
+  if (open.count)
+    throw PartError("file", fmt::format("{}: the surface is not closed: {} open edge{} (used by an odd number of "
+                                        "triangles), the first from {} to {} (case frame); a {} part needs a closed "
+                                        "surface to have an inside",
+                                        g.path, open.count, open.count == 1 ? "" : "s", point_text(open.first_a),
+                                        point_text(open.first_b), g.role));
+  const geometry::Bounds b = geometry::bounds(m);
+  for (int d = 0; d < 3; ++d)
+    if (b.min[d] < c.domain.min[d] || b.max[d] > c.domain.max[d])
+      throw PartError(g.translate != Vec3d{0, 0, 0} ? "translate" : "file",
+                      fmt::format("{}: the placed mesh {} .. {} does not lie inside the domain {} .. {}", g.path,
+                                  point_text(b.min), point_text(b.max), point_text(c.domain.min),
+                                  point_text(c.domain.max)));
+  return m;
+}
+
+GeometryParticles add_geometry_parts(const CaseConfig& c, std::vector<Vec3d>& fluid, std::vector<Vec3d>& boundary,
+                                     std::vector<Vec3d>& normal) {
+  GeometryParticles r;
+  geometry::Lattice lat;
+  lat.origin = geometry_lattice_origin(c);
+  lat.dx = c.dx;
+  for (int d = 0; d < 3; ++d) lat.count[d] = int64_t(lattice_count(c.domain.min[d], c.domain.max[d], c.dx));
+  const double cell = c.dx * c.dx * c.dx;
+  std::vector<geometry::TriangleMesh> meshes;
+  meshes.reserve(c.geometry.size());
+  std::vector<size_t> fluid_parts, wall_parts, void_parts;
+  for (size_t i = 0; i < c.geometry.size(); ++i) {
+    const GeometrySpec& g = c.geometry[i];
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      meshes.push_back(load_part(c, g));
+    } catch (const PartError& e) {
+      throw InputError(c.source, 0, fmt::format("geometry[{}].{}", i, e.key), "", e.what());
+    }
+    const geometry::TriangleMesh& m = meshes.back();
+    GeometryPartReport rep{g.name, g.role, g.path, m.size(), 0, geometry::enclosed_volume(m), 0, 0};
+    if (g.role == "wall") {
+      const int layers = g.layers > 0 ? g.layers : support_layers(c);
+      geometry::WallFill w = geometry::fill_wall(m, lat, layers * c.dx);
+      // Overlapping walls (an obstacle standing in a mesh tank's floor) would put two particles
+      // on one lattice point: a later wall leaves out what an earlier wall's solid holds.
+      std::vector<geometry::RowCrossings> earlier;
+      for (size_t k : wall_parts) earlier.emplace_back(meshes[k]);
+      keep_if(w.points, &w.normals, [&](const Vec3d& p) {
+        for (const auto& e : earlier)
+          if (e.inside(p)) return false;
+        return true;
+      });
+      rep.particles = w.points.size();
+      boundary.insert(boundary.end(), w.points.begin(), w.points.end());
+      normal.insert(normal.end(), w.normals.begin(), w.normals.end());
+      wall_parts.push_back(i);
+    } else if (g.role == "fluid") {
+      std::vector<geometry::P3> pts = geometry::fill_inside(m, lat);
+      std::vector<geometry::RowCrossings> earlier;
+      for (size_t k : fluid_parts) earlier.emplace_back(meshes[k]);
+      keep_if(pts, nullptr, [&](const Vec3d& p) {
+        for (const Box& b : c.fluid)
+          if (in_box(p, b)) return false;
+        for (const auto& e : earlier)
+          if (e.inside(p)) return false;
+        return true;
+      });
+      rep.particles = pts.size();
+      if (!pts.empty()) {
+        Box col{pts[0], pts[0]};
+        for (const Vec3d& p : pts)
+          for (int d = 0; d < 3; ++d) col.min[d] = std::min(col.min[d], p[d]), col.max[d] = std::max(col.max[d], p[d]);
+        for (int d = 0; d < 3; ++d) col.min[d] -= c.dx / 2, col.max[d] += c.dx / 2;
+        r.fluid_columns.push_back(col);
+      }
+      fluid.insert(fluid.end(), pts.begin(), pts.end());
+      fluid_parts.push_back(i);
+    } else {
+      void_parts.push_back(i);  // applied below, to the particles of every part
+    }
+    rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.parts.push_back(rep);
+  }
+  // No fluid inside a wall's solid: a fluid box may overlap a mesh tank's walls ("fill up to
+  // z = 0.3 inside the tank"); the layers near the surface are removed later (dx/2 of a wall point).
+  if (!wall_parts.empty()) {
+    std::vector<geometry::RowCrossings> solids;
+    for (size_t k : wall_parts) solids.emplace_back(meshes[k]);
+    keep_if(fluid, nullptr, [&](const Vec3d& p) {
+      for (const auto& s : solids)
+        if (s.inside(p)) return false;
+      return true;
+    });
+  }
+  for (size_t k : void_parts) {
+    const geometry::RowCrossings in(meshes[k]);
+    const auto t0 = std::chrono::steady_clock::now();
+    r.parts[k].particles = keep_if(fluid, nullptr, [&](const Vec3d& p) { return !in.inside(p); }) +
+                           keep_if(boundary, &normal, [&](const Vec3d& p) { return !in.inside(p); });
+    r.parts[k].seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  for (GeometryPartReport& p : r.parts) p.particle_volume = double(p.particles) * cell;
+  return r;
+}
+
+}  // namespace gridsph
