@@ -13,6 +13,9 @@ endif()
 if(NOT GRIDSPH_HDF5)  # unit/io_vtkhdf_test.cpp reads the frames with HDF5 itself
   list(FILTER GRIDSPH_TEST_SOURCES EXCLUDE REGEX "/io_vtkhdf_test\\.cpp$")
 endif()
+if(NOT GRIDSPH_ASSIMP)  # the mesh tests read the meshes they write (a build without Assimp cannot)
+  list(FILTER GRIDSPH_TEST_SOURCES EXCLUDE REGEX "/geometry_[^/]*_test\\.cpp$")
+endif()
 add_library(gridsph_test_objects OBJECT ${GRIDSPH_TEST_SOURCES} support/backends.cpp support/source_files.cpp
             support/gauges_reference.cpp)
 target_link_libraries(gridsph_test_objects PUBLIC gridsph_lib GTest::gtest)

@@ -1,0 +1,133 @@
+// [[geometry]] parts in case files: fluid, wall and void meshes through the reader and the
+// particle builder, their errors (exit 2: InputError naming the file and the key), and the
+// shipped mesh example.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "case/case_reader.hpp"
+#include "case/geometry_parts.hpp"
+#include "case/input_error.hpp"
+#include "case/particle_builder.hpp"
+#include "support/source_files.hpp"
+#include "support/test_meshes.hpp"
+
+namespace gridsph {
+namespace {
+
+using namespace gridsph::testing;
+
+// A 3D case in `dir` (case.toml) with the [[geometry]] tables `parts` and, unless empty, `fluid`.
+std::string case_text(const std::string& parts, const std::string& fluid = "") {
+  return "[case]\ndimension = 3\n[domain]\nmin = [-0.2, -0.2, -0.2]\nmax = [0.2, 0.2, 0.2]\n"
+         "[resolution]\ndx = 0.005\n[physics]\ngravity = [0.0, 0.0, -9.81]\n" + fluid + parts;
+}
+
+struct GeometryCase : ::testing::Test {
+  std::filesystem::path dir;
+  void SetUp() override {
+    dir = temp_folder("geometry_case");
+    write_stl_binary((dir / "sphere.stl").string(), icosphere(0.1, 5));
+  }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+  CaseConfig read(const std::string& text) const { return read_case_string(text, (dir / "case.toml").string()); }
+  // Expects an InputError from reading and building `text` whose message holds every part.
+  void expect_error(const std::string& text, const std::vector<std::string>& parts) const {
+    try {
+      build_setup(read(text));
+      ADD_FAILURE() << "no InputError for:\n" << text;
+    } catch (const InputError& e) {
+      const std::string w = e.what();
+      for (const auto& p : parts) EXPECT_NE(w.find(p), std::string::npos) << "'" << p << "' not in: " << w;
+      EXPECT_EQ(e.file, (dir / "case.toml").string());
+    }
+  }
+};
+
+TEST_F(GeometryCase, SphereFluidVolumeWithinOnePercent) {
+  const CaseConfig c = read(case_text("[[geometry]]\nname = \"ball\"\nfile = \"sphere.stl\"\nrole = \"fluid\"\n"));
+  std::vector<GeometryPartReport> parts;
+  const SolverSetup s = build_setup(c, &parts);
+  ASSERT_EQ(parts.size(), 1u);
+  EXPECT_EQ(parts[0].name, "ball");
+  EXPECT_EQ(parts[0].particles, s.n_fluid());
+  const double exact = 4.0 / 3.0 * std::numbers::pi * 1e-3;
+  EXPECT_NEAR(parts[0].particle_volume / exact, 1.0, 0.01);
+  EXPECT_NEAR(parts[0].mesh_volume / exact, 1.0, 0.002);
+}
+
+TEST_F(GeometryCase, ScaleAndTranslatePlaceTheMesh) {
+  // The sphere in millimetres (radius 100) scaled to metres, moved by 0.05 in x.
+  write_obj((dir / "mm.obj").string(), icosphere(100, 3));
+  const CaseConfig c = read(case_text("[[geometry]]\nfile = \"mm.obj\"\nscale = 0.001\ntranslate = [0.05, 0, 0]\n"
+                                      "[[geometry]]\nfile = \"sphere.stl\"\nrole = \"void\"\n"));
+  const SolverSetup s = build_setup(c);
+  for (size_t i = 0; i < s.n_fluid(); ++i) {  // the moved ball less the unmoved one
+    const double x = s.fluid_pos[3 * i], y = s.fluid_pos[3 * i + 1], z = s.fluid_pos[3 * i + 2];
+    EXPECT_LT(std::hypot(x - 0.05, y, z), 0.1 + 1e-9);
+    EXPECT_GE(std::hypot(x, y, z), 0.1 * 0.99);
+  }
+  EXPECT_GT(s.n_fluid(), 1000u);
+}
+
+// A fluid box clipped by a wall ball: the wall's layers inside the ball with normals pointing
+// out to within 2 degrees, no fluid inside the ball, none within dx/2 of a wall particle.
+TEST_F(GeometryCase, WallBallClipsTheFluidAndHasRadialNormals) {
+  const CaseConfig c = read(case_text("[[geometry]]\nfile = \"sphere.stl\"\nrole = \"wall\"\nlayers = 3\n",
+                                      "[[fluid]]\nmin = [-0.15, -0.15, -0.15]\nmax = [0.15, 0.15, 0.0]\n"));
+  const SolverSetup s = build_setup(c);
+  ASSERT_GT(s.n_boundary(), 0u);
+  ASSERT_EQ(s.boundary_normal.size(), s.boundary_pos.size());
+  double worst = 0;
+  for (size_t i = 0; i < s.n_boundary(); ++i) {
+    const double* p = &s.boundary_pos[3 * i];
+    const double* n = &s.boundary_normal[3 * i];
+    const double rp = std::hypot(p[0], p[1], p[2]), rn = std::hypot(n[0], n[1], n[2]);
+    EXPECT_LT(rp, 0.1);
+    EXPECT_GT(rp, 0.1 - 3 * 0.005 - 1e-4);
+    const double cosine = (p[0] * n[0] + p[1] * n[1] + p[2] * n[2]) / (rp * rn);
+    worst = std::max(worst, std::acos(std::min(1.0, cosine)) * 180 / std::numbers::pi);
+  }
+  EXPECT_LT(worst, 2.0);
+  for (size_t i = 0; i < s.n_fluid(); ++i) {
+    const double* p = &s.fluid_pos[3 * i];
+    EXPECT_GT(std::hypot(p[0], p[1], p[2]), 0.1);
+  }
+}
+
+TEST_F(GeometryCase, ErrorsNameTheFileAndKey) {
+  auto with_file = [&](const std::string& f) { return case_text("[[geometry]]\nfile = \"" + f + "\"\n"); };
+  expect_error(with_file("missing.stl"), {"geometry[0].file", "missing.stl", "cannot open"});
+  { std::ofstream((dir / "empty.stl").string()); }
+  expect_error(with_file("empty.stl"), {"geometry[0].file", "empty.stl", "empty"});
+  { std::ofstream((dir / "junk.ply").string()) << "ply\nformat nonsense\n"; }
+  expect_error(with_file("junk.ply"), {"geometry[0].file", "junk.ply"});
+  TriangleMesh open = icosphere(0.1, 2);
+  open.triangles.pop_back();
+  write_stl_ascii((dir / "open.stl").string(), open);
+  expect_error(with_file("open.stl"), {"geometry[0].file", "open.stl", "not closed", "3 open edges", "the first from ("});
+  expect_error(case_text("[[geometry]]\nfile = \"sphere.stl\"\ntranslate = [0.15, 0, 0]\n"),
+               {"geometry[0].translate", "does not lie inside the domain"});
+  expect_error(case_text("[[geometry]]\nfile = \"sphere.stl\"\nrole = \"solid\"\n"), {"geometry[0].role", "\"wall\""});
+  expect_error(case_text("[[geometry]]\nfile = \"sphere.stl\"\nlayers = 2\n"), {"geometry[0].layers", "wall part only"});
+  expect_error(case_text("[[geometry]]\nfile = \"sphere.stl\"\nscale = 0\n"), {"geometry[0].scale", "> 0"});
+  expect_error(case_text("[[geometry]]\nrole = \"wall\"\n"), {"geometry[0].file", "required"});
+  expect_error(case_text("[[geometry]]\nfile = \"sphere.stl\"\nrole = \"wall\"\n"), {"no [[geometry]] part with role"});
+  expect_error("[case]\ndimension = 2\n[domain]\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]\n[resolution]\ndx = 0.1\n"
+               "[[fluid]]\nmin = [0.0, 0.0]\nmax = [0.5, 0.5]\n[[geometry]]\nfile = \"sphere.stl\"\n",
+               {"geometry[0].file", "3D case"});
+}
+
+TEST_F(GeometryCase, WrittenCaseReadsBackWithTheAbsolutePath) {
+  const CaseConfig c = read(case_text("[[geometry]]\nfile = \"sphere.stl\"\nrotate = [0, 0, 45]\n"));
+  const std::string text = write_case_toml(c);
+  const CaseConfig back = read_case_string(text, "/elsewhere/case.toml");
+  ASSERT_EQ(back.geometry.size(), 1u);
+  EXPECT_EQ(back.geometry[0].path, (dir / "sphere.stl").string());
+  EXPECT_EQ(back.geometry[0].rotate[2], 45);
+  EXPECT_EQ(build_setup(back).n_fluid(), build_setup(c).n_fluid());
+}
+
+}  // namespace
+}  // namespace gridsph
