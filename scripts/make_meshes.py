@@ -1,0 +1,117 @@
+#!/usr/bin/env python3
+"""Writes the meshes of the shipped mesh cases (cases/meshes/), so that their provenance is this
+script and nothing downloaded. Needs NumPy (python3-numpy).
+
+    /usr/bin/python3 scripts/make_meshes.py [--out cases/meshes]
+
+tank.stl (binary STL): the 3D dam break's tank (cases/dam_break_3d.toml: 4a x a x 5a inside,
+  a = 0.05715 m) as one closed solid, walls `wall` thick, open at the top: outer box, a rim at the
+  top, the cavity's sides and floor; 28 triangles on 16 shared vertices.
+cylinder.ply (ASCII PLY): a vertical cylinder standing on the tank's floor, the obstacle the
+  surge hits; `segments` sides and two capped ends (fans around a centre vertex).
+Each mesh is checked before it is written: every edge is used by exactly two triangles (closed),
+and its volume is the analytic one.
+"""
+import argparse
+import math
+import os
+import struct
+
+import numpy as np
+
+A = 0.05715               # Martin & Moyce's column width [m]
+DX = A / 16               # the case's dx
+L, W, H = 4 * A, A, 5 * A  # tank inside
+WALL = 6 * DX             # twice the 3 layers of dx, so each face keeps its own layers
+
+
+def tank():
+    """A closed solid: the box [-t, L+t] x [-t, W+t] x [-t, H] less the cavity [0, L] x [0, W] x [0, H]."""
+    t = WALL
+    o = [(-t, -t), (L + t, -t), (L + t, W + t), (-t, W + t)]  # outer rectangle, counter-clockwise from +z
+    i = [(0, 0), (L, 0), (L, W), (0, W)]                       # inner rectangle
+    v = [(x, y, -t) for x, y in o] + [(x, y, H) for x, y in o] + [(x, y, 0) for x, y in i] + [(x, y, H) for x, y in i]
+    ob, ot, ib, it = 0, 4, 8, 12  # first index of each ring
+    f = []
+
+    def quad(a, b, c, d):  # a b c d counter-clockwise seen from the side the normal points to
+        f.extend([(a, b, c), (a, c, d)])
+
+    quad(ob + 0, ob + 3, ob + 2, ob + 1)  # outer bottom, facing -z
+    quad(ib + 0, ib + 1, ib + 2, ib + 3)  # cavity floor, facing +z (into the cavity, out of the solid)
+    for k in range(4):
+        n = (k + 1) % 4
+        quad(ob + k, ob + n, ot + n, ot + k)  # outer side, facing out
+        quad(ib + n, ib + k, it + k, it + n)  # cavity side, facing into the cavity
+        quad(ot + k, ot + n, it + n, it + k)  # rim at z = H, facing +z
+    volume = (L + 2 * t) * (W + 2 * t) * (H + t) - L * W * H
+    return np.array(v, float), np.array(f, int), volume
+
+
+def cylinder(centre, radius, height, segments=96):
+    cx, cy, z0 = centre
+    ang = 2 * np.pi * np.arange(segments) / segments
+    ring = np.stack([cx + radius * np.cos(ang), cy + radius * np.sin(ang)], axis=1)
+    v = [(x, y, z0) for x, y in ring] + [(x, y, z0 + height) for x, y in ring] + [(cx, cy, z0), (cx, cy, z0 + height)]
+    b, t = 2 * segments, 2 * segments + 1
+    f = []
+    for k in range(segments):
+        n = (k + 1) % segments
+        f += [(k, n, segments + n), (k, segments + n, segments + k)]  # side, facing out
+        f += [(b, n, k), (t, segments + k, segments + n)]             # caps, facing -z and +z
+    # The polygon's area (the mesh's own volume), not pi r^2.
+    volume = 0.5 * segments * radius * radius * math.sin(2 * math.pi / segments) * height
+    return np.array(v, float), np.array(f, int), volume
+
+
+def check(name, v, f, volume):
+    edges = {}
+    for tri in f:
+        for a, b in ((tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0])):
+            edges[(min(a, b), max(a, b))] = edges.get((min(a, b), max(a, b)), 0) + 1
+    bad = [e for e, n in edges.items() if n != 2]
+    assert not bad, f"{name}: {len(bad)} edges not used twice, first {bad[0]}"
+    p = v[f]
+    signed = np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2])).sum() / 6
+    assert abs(signed - volume) < 1e-9 * volume, f"{name}: volume {signed} (orientation?), expected {volume}"
+    print(f"{name}: {len(f)} triangles, {len(v)} vertices, closed, volume {signed:.9g} m^3")
+
+
+def write_stl(path, v, f):
+    with open(path, "wb") as o:
+        o.write(b"gridsph scripts/make_meshes.py".ljust(80, b" "))
+        o.write(struct.pack("<I", len(f)))
+        for tri in f:
+            p = v[tri]
+            n = np.cross(p[1] - p[0], p[2] - p[0])
+            n = n / np.linalg.norm(n)
+            o.write(struct.pack("<12fH", *n, *p[0], *p[1], *p[2], 0))
+
+
+def write_ply(path, v, f):
+    with open(path, "w") as o:
+        o.write(f"ply\nformat ascii 1.0\ncomment gridsph scripts/make_meshes.py\nelement vertex {len(v)}\n"
+                "property double x\nproperty double y\nproperty double z\n"
+                f"element face {len(f)}\nproperty list uchar int vertex_indices\nend_header\n")
+        for p in v:
+            o.write(f"{p[0]!r} {p[1]!r} {p[2]!r}\n")
+        for tri in f:
+            o.write(f"3 {tri[0]} {tri[1]} {tri[2]}\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cases", "meshes"))
+    args = ap.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    v, f, vol = tank()
+    check("tank.stl", v, f, vol)
+    write_stl(os.path.join(args.out, "tank.stl"), v, f)
+    # Mid-depth, 2.5a from the back wall, a/4 in radius, 1.5a tall.
+    v, f, vol = cylinder((2.5 * A, 0.5 * A, 0.0), 0.25 * A, 1.5 * A)
+    check("cylinder.ply", v, f, vol)
+    write_ply(os.path.join(args.out, "cylinder.ply"), v, f)
+
+
+if __name__ == "__main__":
+    main()
