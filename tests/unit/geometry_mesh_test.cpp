@@ -2,6 +2,7 @@
 // volume checks, the watertight inside test and the fills, on meshes made here.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -180,6 +181,23 @@ TEST(GeometryMesh, WallNormalsWithinTwoDegreesOnASphere) {
         shell += r < R - 0.002 * R && r > R - thick + 0.002 * R;
       }
   EXPECT_GE(w.points.size(), shell);
+}
+
+// Issue 29's speed target: 10^7 particles from a 10^5-triangle mesh in under 60 s on 2 cores.
+// Disabled (a second or more, and 240 MB): run it with --gtest_also_run_disabled_tests.
+TEST(GeometryMesh, DISABLED_FillTenMillionFromAHundredThousandTriangles) {
+  const TriangleMesh s = icosphere(1.0, 6);  // 81,920 triangles
+  const double dx = 1.0 / 133.7;             // 4/3 pi (R/dx)^3 = 1.0e7
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto pts = fill_inside(s, lattice_over(-1.01, 1.01, dx));
+  const double fill = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto t1 = std::chrono::steady_clock::now();
+  const WallFill w = fill_wall(s, lattice_over(-1.01, 1.01, dx), 3 * dx);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  std::printf("fill: %zu points from %zu triangles in %.2f s; wall: %zu points (3 layers) in %.2f s\n", pts.size(),
+              s.size(), fill, w.points.size(), wall);
+  EXPECT_GT(pts.size(), 9'900'000u);
+  EXPECT_LT(fill, 60.0);
 }
 
 }  // namespace
