@@ -7,6 +7,10 @@ script and nothing downloaded. Needs NumPy (python3-numpy).
 tank.stl (binary STL): the 3D dam break's tank (cases/dam_break_3d.toml: 4a x a x 5a inside,
   a = 0.05715 m) as one closed solid, walls `wall` thick, open at the top: outer box, a rim at the
   top, the cavity's sides and floor; 28 triangles on 16 shared vertices.
+beach_tank.stl, beach.asc: cases/beach_3d.toml's wave tank (0.8 x 0.1 x 0.3 m inside, walls
+  6 dx and floor 8 dx thick at dx = 0.01 m) and its sloping beach as an ESRI ASCII height map:
+  flat for x < 0.3 m, then rising 1 in 2.5 to z = 0.2 m at the far wall; its cell centres span
+  the tank's floor exactly (xllcenter, yllcenter 0).
 cylinder.ply (ASCII PLY): a vertical cylinder standing on the tank's floor, the obstacle the
   surge hits; `segments` sides and two capped ends (fans around a centre vertex).
 Each mesh is checked before it is written: every edge is used by exactly two triangles (closed),
@@ -25,12 +29,11 @@ L, W, H = 4 * A, A, 5 * A  # tank inside
 WALL = 6 * DX             # twice the 3 layers of dx, so each face keeps its own layers
 
 
-def tank():
-    """A closed solid: the box [-t, L+t] x [-t, W+t] x [-t, H] less the cavity [0, L] x [0, W] x [0, H]."""
-    t = WALL
+def tank(L=L, W=W, H=H, t=WALL, floor=WALL):
+    """A closed solid: the box [-t, L+t] x [-t, W+t] x [-floor, H] less the cavity [0, L] x [0, W] x [0, H]."""
     o = [(-t, -t), (L + t, -t), (L + t, W + t), (-t, W + t)]  # outer rectangle, counter-clockwise from +z
     i = [(0, 0), (L, 0), (L, W), (0, W)]                       # inner rectangle
-    v = [(x, y, -t) for x, y in o] + [(x, y, H) for x, y in o] + [(x, y, 0) for x, y in i] + [(x, y, H) for x, y in i]
+    v = [(x, y, -floor) for x, y in o] + [(x, y, H) for x, y in o] + [(x, y, 0) for x, y in i] + [(x, y, H) for x, y in i]
     ob, ot, ib, it = 0, 4, 8, 12  # first index of each ring
     f = []
 
@@ -44,7 +47,7 @@ def tank():
         quad(ob + k, ob + n, ot + n, ot + k)  # outer side, facing out
         quad(ib + n, ib + k, it + k, it + n)  # cavity side, facing into the cavity
         quad(ot + k, ot + n, it + n, it + k)  # rim at z = H, facing +z
-    volume = (L + 2 * t) * (W + 2 * t) * (H + t) - L * W * H
+    volume = (L + 2 * t) * (W + 2 * t) * (H + floor) - L * W * H
     return np.array(v, float), np.array(f, int), volume
 
 
@@ -99,6 +102,17 @@ def write_ply(path, v, f):
             o.write(f"3 {tri[0]} {tri[1]} {tri[2]}\n")
 
 
+def write_beach(path, length=0.8, width=0.1, cell=0.02):
+    nx, ny = int(round(length / cell)) + 1, int(round(width / cell)) + 1
+    x = np.arange(nx) * cell
+    z = np.maximum(0.0, (x - 0.3) / 2.5)
+    with open(path, "w") as o:
+        o.write(f"ncols {nx}\nnrows {ny}\nxllcenter 0\nyllcenter 0\ncellsize {cell!r}\nNODATA_value -9999\n")
+        for _ in range(ny):  # every row alike (north first)
+            o.write(" ".join(f"{h:.6f}" for h in z) + "\n")
+    print(f"beach.asc: {nx} x {ny} heights, {z.min():.3f} .. {z.max():.3f} m")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cases", "meshes"))
@@ -107,6 +121,10 @@ def main():
     v, f, vol = tank()
     check("tank.stl", v, f, vol)
     write_stl(os.path.join(args.out, "tank.stl"), v, f)
+    v, f, vol = tank(0.8, 0.1, 0.3, 0.06, 0.08)
+    check("beach_tank.stl", v, f, vol)
+    write_stl(os.path.join(args.out, "beach_tank.stl"), v, f)
+    write_beach(os.path.join(args.out, "beach.asc"))
     # Mid-depth, 2.5a from the back wall, a/4 in radius, 1.5a tall.
     v, f, vol = cylinder((2.5 * A, 0.5 * A, 0.0), 0.25 * A, 1.5 * A)
     check("cylinder.ply", v, f, vol)

@@ -49,7 +49,10 @@ Vec3d geometry_lattice_origin(const CaseConfig& c) { return c.domain.min; }
 geometry::TriangleMesh load_part(const CaseConfig& c, const GeometrySpec& g) {
   geometry::TriangleMesh m;
   try {
-    m = geometry::read_mesh(g.path);
+    // A height map's solid reaches 2 layers + 1 dx below its lowest point: its base's own
+    // layers then stay clear of the surface's (see the wall thickness in the README).
+    const int layers = g.layers > 0 ? g.layers : support_layers(c);
+    m = geometry::read_mesh(g.path, (2 * layers + 1) * c.dx);
   } catch (const geometry::MeshError& e) {
     throw PartError("file", fmt::format("{}: {}", g.path, e.what()));
   }

@@ -2,7 +2,7 @@
 # the library builds and read_mesh says meshes cannot be read), topology checks, inside tests by
 # ray parity and distances to the surface, and filling the case's lattice from them. Host code.
 add_library(gridsph_geometry STATIC mesh_reader.cpp mesh_transform.cpp mesh_checks.cpp mesh_inside.cpp
-            mesh_distance.cpp lattice_fill.cpp)
+            mesh_distance.cpp lattice_fill.cpp height_map.cpp)
 target_include_directories(gridsph_geometry PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(gridsph_geometry PUBLIC OpenMP::OpenMP_CXX)
 gridsph_warnings(gridsph_geometry)

@@ -1,8 +1,13 @@
 #include "geometry/mesh_reader.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
+
+#include "geometry/height_map.hpp"
 
 #if GRIDSPH_HAVE_ASSIMP
 #include <assimp/Importer.hpp>
@@ -27,11 +32,26 @@ Bounds bounds(const TriangleMesh& m) {
   return b;
 }
 
+bool is_height_map(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".asc";
+}
+
+namespace {
+TriangleMesh read_assimp(const std::string& path);
+}
+
+TriangleMesh read_mesh(const std::string& path, double height_map_depth) {
+  if (is_height_map(path)) return height_map_solid(read_esri_ascii(path), height_map_depth);
+  return read_assimp(path);
+}
+
+namespace {
+
 #if GRIDSPH_HAVE_ASSIMP
 
-bool mesh_reading_available() { return true; }
-
-TriangleMesh read_mesh(const std::string& path) {
+TriangleMesh read_assimp(const std::string& path) {
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw MeshError("cannot open the mesh file (missing or unreadable)");
@@ -71,13 +91,19 @@ TriangleMesh read_mesh(const std::string& path) {
 
 #else
 
-bool mesh_reading_available() { return false; }
-
-TriangleMesh read_mesh(const std::string&) {
+TriangleMesh read_assimp(const std::string&) {
   throw MeshError("this gridsph was built without Assimp, so it cannot read meshes "
-                  "(apt-get install libassimp-dev, then configure again)");
+                  "(apt-get install libassimp-dev, then configure again; height maps, .asc, need no Assimp)");
 }
 
+#endif
+
+}  // namespace
+
+#if GRIDSPH_HAVE_ASSIMP
+bool mesh_reading_available() { return true; }
+#else
+bool mesh_reading_available() { return false; }
 #endif
 
 }  // namespace gridsph::geometry

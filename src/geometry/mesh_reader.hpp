@@ -14,6 +14,11 @@ bool mesh_reading_available();
 
 // Throws MeshError: file missing or unreadable, not a mesh Assimp knows, no triangle, a
 // coordinate that is not finite; or, in a build without Assimp, that meshes cannot be read.
-TriangleMesh read_mesh(const std::string& path);
+// A height map (.asc, geometry/height_map.hpp) needs no Assimp: it becomes the closed solid
+// under its surface, `height_map_depth` below its lowest point.
+TriangleMesh read_mesh(const std::string& path, double height_map_depth = 1.0);
+
+// Whether read_mesh reads `path` as a height map (by its extension, .asc).
+bool is_height_map(const std::string& path);
 
 }  // namespace gridsph::geometry
