@@ -11,6 +11,9 @@ beach_tank.stl, beach.asc: cases/beach_3d.toml's wave tank (0.8 x 0.1 x 0.3 m in
   6 dx and floor 8 dx thick at dx = 0.01 m) and its sloping beach as an ESRI ASCII height map:
   flat for x < 0.3 m, then rising 1 in 2.5 to z = 0.2 m at the far wall; its cell centres span
   the tank's floor exactly (xllcenter, yllcenter 0).
+spheric2_obstacle.stl (ASCII STL): SPHERIC Test 2's box (Kleefsman et al. 2005), 0.161 x 0.403 x
+  0.161 m on the tank floor at x = 2.3955 m, cases/spheric2_3d.toml's [[wall]] box as a mesh
+  (cases/spheric2_mesh_3d.toml).
 cylinder.ply (ASCII PLY): a vertical cylinder standing on the tank's floor, the obstacle the
   surge hits; `segments` sides and two capped ends (fans around a centre vertex).
 Each mesh is checked before it is written: every edge is used by exactly two triangles (closed),
@@ -91,6 +94,28 @@ def write_stl(path, v, f):
             o.write(struct.pack("<12fH", *n, *p[0], *p[1], *p[2], 0))
 
 
+def box(lo, hi):
+    v = [(hi[0] if k & 1 else lo[0], hi[1] if k & 2 else lo[1], hi[2] if k & 4 else lo[2]) for k in range(8)]
+    f = [(0, 2, 3), (0, 3, 1), (4, 5, 7), (4, 7, 6), (0, 1, 5), (0, 5, 4),
+         (2, 6, 7), (2, 7, 3), (0, 4, 6), (0, 6, 2), (1, 3, 7), (1, 7, 5)]
+    volume = float(np.prod(np.subtract(hi, lo)))
+    return np.array(v, float), np.array(f, int), volume
+
+
+def write_stl_ascii(path, v, f):
+    with open(path, "w") as o:
+        o.write("solid gridsph_make_meshes\n")
+        for tri in f:
+            p = v[tri]
+            n = np.cross(p[1] - p[0], p[2] - p[0])
+            n = n / np.linalg.norm(n)
+            o.write(f" facet normal {n[0]!r} {n[1]!r} {n[2]!r}\n  outer loop\n")
+            for q in p:
+                o.write(f"   vertex {q[0]!r} {q[1]!r} {q[2]!r}\n")
+            o.write("  endloop\n endfacet\n")
+        o.write("endsolid gridsph_make_meshes\n")
+
+
 def write_ply(path, v, f):
     with open(path, "w") as o:
         o.write(f"ply\nformat ascii 1.0\ncomment gridsph scripts/make_meshes.py\nelement vertex {len(v)}\n"
@@ -125,6 +150,9 @@ def main():
     check("beach_tank.stl", v, f, vol)
     write_stl(os.path.join(args.out, "beach_tank.stl"), v, f)
     write_beach(os.path.join(args.out, "beach.asc"))
+    v, f, vol = box((2.3955, 0.2985, 0.0), (2.5565, 0.7015, 0.161))
+    check("spheric2_obstacle.stl", v, f, vol)
+    write_stl_ascii(os.path.join(args.out, "spheric2_obstacle.stl"), v, f)
     # Mid-depth, 2.5a from the back wall, a/4 in radius, 1.5a tall.
     v, f, vol = cylinder((2.5 * A, 0.5 * A, 0.0), 0.25 * A, 1.5 * A)
     check("cylinder.ply", v, f, vol)

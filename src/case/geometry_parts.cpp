@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -41,6 +42,37 @@ size_t keep_if(std::vector<Vec3d>& pts, std::vector<Vec3d>* normals, Keep&& keep
   if (normals) normals->resize(w);
   return gone;
 }
+
+// Whether a point lies within r of one of `pts` (a hash grid of cell r over them).
+class NearPoints {
+ public:
+  NearPoints(const std::vector<Vec3d>& pts, double r) : pts_(pts), r_(r) {
+    grid_.reserve(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) grid_.emplace(key(cell(pts[i], 0), cell(pts[i], 1), cell(pts[i], 2)), i);
+  }
+  bool near(const Vec3d& p) const {
+    for (int64_t dz = -1; dz <= 1; ++dz)
+      for (int64_t dy = -1; dy <= 1; ++dy)
+        for (int64_t dxi = -1; dxi <= 1; ++dxi) {
+          auto range = grid_.equal_range(key(cell(p, 0) + dxi, cell(p, 1) + dy, cell(p, 2) + dz));
+          for (auto it = range.first; it != range.second; ++it) {
+            const Vec3d& q = pts_[it->second];
+            const double e0 = p[0] - q[0], e1 = p[1] - q[1], e2 = p[2] - q[2];
+            if (e0 * e0 + e1 * e1 + e2 * e2 < r_ * r_) return true;
+          }
+        }
+    return false;
+  }
+
+ private:
+  int64_t cell(const Vec3d& p, int d) const { return int64_t(std::floor(p[size_t(d)] / r_)); }
+  static uint64_t key(int64_t a, int64_t b, int64_t c) {
+    return uint64_t(a) * 0x9E3779B97F4A7C15ull ^ uint64_t(b) * 0xC2B2AE3D27D4EB4Full ^ uint64_t(c) * 0x165667B19E3779F9ull;
+  }
+  const std::vector<Vec3d>& pts_;
+  double r_;
+  std::unordered_multimap<uint64_t, size_t> grid_;
+};
 
 }  // namespace
 
@@ -86,6 +118,10 @@ GeometryParticles add_geometry_parts(const CaseConfig& c, std::vector<Vec3d>& fl
   std::vector<geometry::TriangleMesh> meshes;
   meshes.reserve(c.geometry.size());
   std::vector<size_t> fluid_parts, wall_parts, void_parts;
+  // The box walls' particles ([tank], [[wall]]), which lie on lattices of their own: a mesh wall
+  // leaves out its points within dx/2 of one of them (an obstacle standing on a box tank's floor).
+  const std::vector<Vec3d> box_walls = boundary;
+  const NearPoints near_box_wall(box_walls, 0.5 * c.dx);
   for (size_t i = 0; i < c.geometry.size(); ++i) {
     const GeometrySpec& g = c.geometry[i];
     const auto t0 = std::chrono::steady_clock::now();
@@ -106,7 +142,7 @@ GeometryParticles add_geometry_parts(const CaseConfig& c, std::vector<Vec3d>& fl
       keep_if(w.points, &w.normals, [&](const Vec3d& p) {
         for (const auto& e : earlier)
           if (e.inside(p)) return false;
-        return true;
+        return !near_box_wall.near(p);
       });
       rep.particles = w.points.size();
       boundary.insert(boundary.end(), w.points.begin(), w.points.end());

@@ -96,6 +96,29 @@ TEST_F(GeometryCase, WallBallClipsTheFluidAndHasRadialNormals) {
   }
 }
 
+// A mesh wall overlapping a box tank's floor and another mesh wall: no two boundary particles
+// closer than dx/2 (none share a point), and the tank's own particles all kept.
+TEST_F(GeometryCase, OverlappingWallsShareNoPoint) {
+  write_stl_binary((dir / "block.stl").string(), box_mesh({-0.05, -0.05, -0.13}, {0.05, 0.05, 0.0}));
+  write_obj((dir / "block2.obj").string(), box_mesh({0.0, -0.05, -0.1}, {0.1, 0.05, -0.02}));
+  const std::string tank = "[tank]\nmin = [-0.15, -0.15, -0.1]\nmax = [0.15, 0.15, 0.15]\n"
+                           "[[fluid]]\nmin = [-0.15, -0.15, -0.1]\nmax = [0.15, 0.15, 0.0]\n";
+  const SolverSetup alone = build_setup(read(case_text("", tank)));
+  const SolverSetup s = build_setup(read(case_text(
+      "[[geometry]]\nfile = \"block.stl\"\nrole = \"wall\"\n[[geometry]]\nfile = \"block2.obj\"\nrole = \"wall\"\n", tank)));
+  ASSERT_GT(s.n_boundary(), alone.n_boundary());
+  for (size_t i = 0; i < alone.boundary_pos.size(); ++i) EXPECT_EQ(s.boundary_pos[i], alone.boundary_pos[i]);
+  double closest = 1e300;
+  for (size_t i = 0; i < s.n_boundary(); ++i)
+    for (size_t j = i + 1; j < s.n_boundary(); ++j) {
+      double r2 = 0;
+      for (int d = 0; d < 3; ++d) r2 += std::pow(s.boundary_pos[3 * i + d] - s.boundary_pos[3 * j + d], 2);
+      closest = std::min(closest, r2);
+    }
+  EXPECT_GE(std::sqrt(closest), 0.5 * 0.005);
+  EXPECT_LT(s.n_fluid(), alone.n_fluid());  // the blocks' solids hold no fluid
+}
+
 TEST_F(GeometryCase, ErrorsNameTheFileAndKey) {
   auto with_file = [&](const std::string& f) { return case_text("[[geometry]]\nfile = \"" + f + "\"\n"); };
   expect_error(with_file("missing.stl"), {"geometry[0].file", "missing.stl", "cannot open"});
