@@ -32,7 +32,7 @@ const std::vector<SchemaSection>& case_schema() {
       {"measure.flow", true, {"name", "every", "every_steps", "reference", "reference_columns", "centre", "normal",
                               "size", "radius", "thickness"}},
       {"measure.force", true, {"name", "every", "every_steps", "reference", "reference_columns", "min", "max",
-                               "about"}},
+                               "about", "geometry"}},
   };
   return s;
 }

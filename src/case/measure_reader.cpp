@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "case/geometry_parts.hpp"
 #include "case/table_view.hpp"
 
 namespace fs = std::filesystem;
@@ -233,8 +234,27 @@ void read_flow(const TomlContext& ctx, const View& v, CaseConfig& c, std::set<st
 void read_force(const TomlContext& ctx, const View& v, CaseConfig& c, std::set<std::string>& names) {
   ForceMeasure m;
   read_common(ctx, v, c, names, m);
-  m.min = v.vec_req("min", c.dim);
-  m.max = v.vec_req("max", c.dim);
+  if (v.has("geometry")) {  // the box around a [[geometry]] wall part, by its name
+    v.check(!v.has("min") && !v.has("max"), "geometry", "names the box itself: give either geometry or min and max");
+    const std::string name = v.string("geometry", "");
+    auto g = std::find_if(c.geometry.begin(), c.geometry.end(), [&](const GeometrySpec& s) { return s.name == name; });
+    v.check(g != c.geometry.end(), "geometry", "names no [[geometry]] part");
+    v.check(g->role == "wall", "geometry", "must name a wall part (the force is on wall particles)");
+    geometry::Bounds b;
+    try {
+      b = geometry::bounds(load_part(c, *g));
+    } catch (const PartError& e) {
+      v.fail("geometry", e.what());
+    }
+    // Its particles lie inside its solid, so inside its bounds; a hair wider for the ones on them.
+    for (int d = 0; d < 3; ++d) {
+      const double hair = 1e-9 * (b.max[d] - b.min[d]) + 1e-12;
+      m.min[size_t(d)] = b.min[d] - hair, m.max[size_t(d)] = b.max[d] + hair;
+    }
+  } else {
+    m.min = v.vec_req("min", c.dim);
+    m.max = v.vec_req("max", c.dim);
+  }
   for (int d = 0; d < c.dim; ++d) v.check(m.max[size_t(d)] > m.min[size_t(d)], "max", "must be > min on every axis");
   for (int d = 0; d < c.dim; ++d) m.about[size_t(d)] = 0.5 * (m.min[size_t(d)] + m.max[size_t(d)]);
   m.about = v.vec("about", c.dim, m.about);

@@ -119,6 +119,19 @@ TEST_F(GeometryCase, OverlappingWallsShareNoPoint) {
   EXPECT_LT(s.n_fluid(), alone.n_fluid());  // the blocks' solids hold no fluid
 }
 
+TEST_F(GeometryCase, ForceMeasureByPartName) {
+  const std::string ball = "[[geometry]]\nname = \"ball\"\nfile = \"sphere.stl\"\nrole = \"wall\"\n";
+  const std::string fluid = "[[fluid]]\nmin = [-0.15, -0.15, -0.15]\nmax = [0.15, 0.15, 0.0]\n";
+  const CaseConfig c = read(case_text(ball + "[[measure.force]]\nname = \"f\"\ngeometry = \"ball\"\n", fluid));
+  ASSERT_EQ(c.measures.forces.size(), 1u);
+  EXPECT_NEAR(c.measures.forces[0].min[0], -0.1, 1e-6);
+  EXPECT_NEAR(c.measures.forces[0].max[2], 0.1, 1e-6);
+  expect_error(case_text(ball + "[[measure.force]]\nname = \"f\"\ngeometry = \"cube\"\n", fluid),
+               {"measure.force[0].geometry", "names no [[geometry]] part"});
+  expect_error(case_text(ball + "[[measure.force]]\nname = \"f\"\ngeometry = \"ball\"\nmin = [0, 0, 0]\n", fluid),
+               {"measure.force[0].geometry", "either"});
+}
+
 TEST_F(GeometryCase, ErrorsNameTheFileAndKey) {
   auto with_file = [&](const std::string& f) { return case_text("[[geometry]]\nfile = \"" + f + "\"\n"); };
   expect_error(with_file("missing.stl"), {"geometry[0].file", "missing.stl", "cannot open"});
