@@ -18,6 +18,10 @@ bool mesh_reading_available();
 // under its surface, `height_map_depth` below its lowest point.
 TriangleMesh read_mesh(const std::string& path, double height_map_depth = 1.0);
 
+// Assimp reads in a child process (its assertions abort on some malformed files), given this
+// many seconds plus 1 s per 5 MB before it is killed and the file refused. Default 30.
+void set_mesh_read_timeout(double seconds);
+
 // Whether read_mesh reads `path` as a height map (by its extension, .asc).
 bool is_height_map(const std::string& path);
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstring>
+#include <random>
 #include <cmath>
 #include <numbers>
 
@@ -63,6 +65,51 @@ TEST(GeometryMesh, BadFilesAreMeshErrors) {
   write_stl_binary((dir / "cut.stl").string(), icosphere(1, 2));
   std::filesystem::resize_file(dir / "cut.stl", 84 + 50 * 10 + 7);
   EXPECT_THROW(read_mesh((dir / "cut.stl").string()), MeshError);
+  std::filesystem::remove_all(dir);
+}
+
+// Truncated, bit-flipped and garbage files in every format, and a binary STL whose header claims
+// 2^31 triangles: read_mesh returns a mesh or throws MeshError, never crashes or allocates the
+// claimed size (issue 29's robustness; scripts/sanitize.sh runs it under ASan and UBSan).
+TEST(GeometryMesh, MutatedFilesAreReadOrRefusedCleanly) {
+  const auto dir = temp_folder("mesh_fuzz");
+  set_mesh_read_timeout(1);  // some garbage PLYs send Assimp into an endless loop
+  const TriangleMesh s = icosphere(0.1, 1);
+  write_stl_binary((dir / "b.stl").string(), s);
+  write_stl_ascii((dir / "a.stl").string(), s);
+  write_obj((dir / "o.obj").string(), s);
+  write_ply((dir / "p.ply").string(), s);
+  std::mt19937_64 rng(29);
+  int read = 0, refused = 0;
+  for (const char* name : {"b.stl", "a.stl", "o.obj", "p.ply"}) {
+    std::ifstream in((dir / name).string(), std::ios::binary);
+    const std::string orig((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (int k = 0; k < 30; ++k) {
+      std::string t = orig;
+      switch (k % 3) {
+        case 0: t.resize(rng() % t.size()); break;                                   // truncated
+        case 1: for (int f = 0; f < 8; ++f) t[rng() % t.size()] = char(rng()); break;  // bytes changed
+        default: t = t.substr(0, 90) + std::string(200, char(rng()));                // garbage after the start
+      }
+      const auto p = dir / (std::to_string(k) + "_" + name);
+      std::ofstream(p.string(), std::ios::binary) << t;
+      try {
+        const TriangleMesh m = read_mesh(p.string());
+        for (const P3& v : m.vertices) ASSERT_TRUE(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]));
+        ++read;
+      } catch (const MeshError&) {
+        ++refused;
+      }
+    }
+  }
+  std::string huge(84, '\0');
+  const uint32_t n = 1u << 31;
+  std::memcpy(&huge[80], &n, 4);
+  std::ofstream((dir / "huge.stl").string(), std::ios::binary) << huge << std::string(50 * 3, '\0');
+  EXPECT_THROW(read_mesh((dir / "huge.stl").string()), MeshError);
+  std::printf("%d mutated meshes read, %d refused\n", read, refused);
+  EXPECT_GT(refused, 0);
+  set_mesh_read_timeout(30);
   std::filesystem::remove_all(dir);
 }
 
