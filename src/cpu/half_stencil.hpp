@@ -144,8 +144,14 @@ struct Split {
 // particles, 1 thread, Zen 3) took 1.44 s instead of 2.01 in double, 1.30 instead of 1.97 in
 // single, 2.49 instead of 3.25 in grid; 2D is unchanged. Forcing the lane lambdas inline
 // instead (always_inline) made 2D 1.9x slower. Bit-identical either way (no FMA contraction).
+// static (here, on density_half and on force_half): flattened, they are no longer inlined into
+// their callers, and as inline functions their out-of-line copies would be shared across
+// translation units. The linker then took the copy of tests/backend/half_stencil_test.cpp, which
+// is compiled with FMA contraction, and the test program's solver gave other bits than the
+// program's (MeasuresValidation.DamBreakImpactPeakNeedsTheSensorRate saw another impact). Each
+// file now keeps its own copy, compiled with its own flags.
 template <class P, int D, class K>
-__attribute__((flatten)) inline void density_half_with(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
+__attribute__((flatten)) static inline void density_half_with(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
                               Split<typename P::Real> sum, const BoundaryView<P, D>& b,
                               const GridFrame<D>& g, const K& kernel) {
   using Real = typename P::Real;
@@ -185,7 +191,7 @@ __attribute__((flatten)) inline void density_half_with(int i, const CellRows<D>&
 
 // The paper's: with the run's cubic spline.
 template <class P, int D>
-inline void density_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
+static inline void density_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
                          Split<typename P::Real> sum, const BoundaryView<P, D>& b,
                          const GridFrame<D>& g, const Constants<typename P::Real, D>& k) {
   density_half_with<P, D>(i, rows, f, sum, b, g, k.kernel);
@@ -196,7 +202,7 @@ inline void density_half(int i, const CellRows<D>& rows, const FluidView<P, D>& 
 // mu.from_prev[i]) the largest |mu_ij|. All must be zero on entry. pr and c: p / rho^2 and
 // sound speed per particle.
 template <class P, int D>
-__attribute__((flatten)) inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
+__attribute__((flatten)) static inline void force_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
                        const typename P::Real* pr, const typename P::Real* c,
                        const Split<typename P::Real> (&acc)[D], Split<typename P::Real> mu,
                        const BoundaryView<P, D>& b, const GridFrame<D>& g,
