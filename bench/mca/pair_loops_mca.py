@@ -143,6 +143,10 @@ def select(dem, mode, d, passname):
     if passname == "density":
         pat = "gridsph::cpu::density_half_with<gridsph::%s, %d, gridsph::CubicSpline<%d," % (p, d, d)
         return pat in dem
+    # force_half itself where it is out of line (flattened, src/cpu/half_stencil.hpp), else the
+    # solver's forces() that inlined it
+    if ("gridsph::cpu::force_half<gridsph::%s, %d>(" % (p, d)) in dem:
+        return True
     pat = "gridsph::(anonymous namespace)::CpuSolver<gridsph::%s, %d>::forces()" % (p, d)
     return dem.startswith(pat) or ("{lambda(int)" in dem and pat in dem)
 
@@ -173,16 +177,23 @@ def main():
                     mine = [r for r in regs if r[0] and select(dem[r[0]], mode, d, passname)]
                     near = [r for r in mine if r[1] == "near"]
                     pair = [r for r in mine if r[1] == "pair"]
-                    if len(near) < 2 or len(pair) < 2 or not all(r[3] for r in near + pair):
+                    # the fluid rows' chunks are the first two of each kind (the same code
+                    # twice), the wall's the last: time the first whole fluid one, and the wall's
+                    fn = [r for r in near[:2] if r[3]]
+                    fp = [r for r in pair[:2] if r[3]]
+                    if len(near) < 3 or len(pair) < 3 or not fn or not fp:
                         print("%-15s %d %-7s %-6s %3d | not straight-line code: %d of %d chunks are loops or split" % (
                             t, d, passname, mode, w[mode], sum(not r[3] for r in near + pair), len(near + pair)))
                         continue
                     tag = "%s_%dd_%s_%s" % (t, d, passname, mode)
-                    cn, _ = mca(TARGETS[t], near[0][2], os.path.join(a.out, tag + "_near.s"))
-                    cp, _ = mca(TARGETS[t], pair[0][2], os.path.join(a.out, tag + "_pair.s"))
-                    wn, _ = mca(TARGETS[t], near[-1][2], os.path.join(a.out, tag + "_wnear.s"))
-                    wp, _ = mca(TARGETS[t], pair[-1][2], os.path.join(a.out, tag + "_wpair.s"))
-                    per[mode] = ((cn + cp) / w[mode], (wn + wp) / w[mode], cn, cp)
+                    cn, _ = mca(TARGETS[t], fn[0][2], os.path.join(a.out, tag + "_near.s"))
+                    cp, _ = mca(TARGETS[t], fp[0][2], os.path.join(a.out, tag + "_pair.s"))
+                    wall = float("nan")
+                    if near[-1][3] and pair[-1][3]:
+                        wn, _ = mca(TARGETS[t], near[-1][2], os.path.join(a.out, tag + "_wnear.s"))
+                        wp, _ = mca(TARGETS[t], pair[-1][2], os.path.join(a.out, tag + "_wpair.s"))
+                        wall = (wn + wp) / w[mode]
+                    per[mode] = ((cn + cp) / w[mode], wall, cn, cp)
                 for mode, (fc, wc, cn, cp) in per.items():
                     base = {"grid": "double", "gridf": "single"}.get(mode)
                     rel = "%.2fx" % (fc / per[base][0]) if base in per else ""
