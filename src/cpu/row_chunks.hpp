@@ -23,7 +23,7 @@
 // count.
 #include "core/hd.hpp"
 
-// Region markers for llvm-mca (bench/mca/pair_loops_mca.sh compiles the row loops to assembly
+// Region markers for llvm-mca (bench/mca/pair_loops_mca.py compiles the row loops to assembly
 // for several CPUs with GRIDSPH_MCA_MARKERS defined and reads the marked code's predicted
 // throughput). Empty in every build of the program.
 #ifdef GRIDSPH_MCA_MARKERS
