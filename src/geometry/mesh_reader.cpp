@@ -42,10 +42,17 @@ Bounds bounds(const TriangleMesh& m) {
   return b;
 }
 
-bool is_height_map(const std::string& path) {
+namespace {
+std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext == ".asc";
+  return ext;
+}
+}  // namespace
+
+bool is_height_map(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".asc" || ext == ".csv";
 }
 
 namespace {
@@ -53,7 +60,9 @@ TriangleMesh read_assimp(const std::string& path);
 }
 
 TriangleMesh read_mesh(const std::string& path, double height_map_depth) {
-  if (is_height_map(path)) return height_map_solid(read_esri_ascii(path), height_map_depth);
+  if (is_height_map(path))
+    return height_map_solid(lower_extension(path) == ".csv" ? read_xyz_csv(path) : read_esri_ascii(path),
+                            height_map_depth);
   return read_assimp(path);
 }
 

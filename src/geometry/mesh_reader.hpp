@@ -14,7 +14,7 @@ bool mesh_reading_available();
 
 // Throws MeshError: file missing or unreadable, not a mesh Assimp knows, no triangle, a
 // coordinate that is not finite; or, in a build without Assimp, that meshes cannot be read.
-// A height map (.asc, geometry/height_map.hpp) needs no Assimp: it becomes the closed solid
+// A height map (.asc or .csv, geometry/height_map.hpp) needs no Assimp: it becomes the closed solid
 // under its surface, `height_map_depth` below its lowest point.
 TriangleMesh read_mesh(const std::string& path, double height_map_depth = 1.0);
 
@@ -22,7 +22,7 @@ TriangleMesh read_mesh(const std::string& path, double height_map_depth = 1.0);
 // many seconds plus 1 s per 5 MB before it is killed and the file refused. Default 30.
 void set_mesh_read_timeout(double seconds);
 
-// Whether read_mesh reads `path` as a height map (by its extension, .asc).
+// Whether read_mesh reads `path` as a height map (by its extension, .asc or .csv).
 bool is_height_map(const std::string& path);
 
 }  // namespace gridsph::geometry
