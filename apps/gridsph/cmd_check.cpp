@@ -60,26 +60,32 @@ void print_decomposition(const SolverSetup& setup, int ranks) {
              setup.n_fluid() ? 100.0 * double(halo) / double(setup.n_fluid()) : 0.0);
 }
 
+// Wall particle i of the setup as point k of a VTP: its position, its normal (the vector to the
+// nearest point of its wall's face) and the normal's unit vector; returns the normal's length.
+double put_wall_particle(const SolverSetup& s, size_t i, size_t k, std::vector<double>& pos, PointArray& normal,
+                         PointArray& unit) {
+  const int D = s.dim;
+  double nn = 0;
+  for (int d = 0; d < D; ++d) {
+    pos[3 * k + d] = s.boundary_pos[i * D + d];
+    const double v = s.boundary_normal.empty() ? 0.0 : s.boundary_normal[i * D + d];
+    normal.values[3 * k + d] = v;
+    nn += v * v;
+  }
+  const double len = std::sqrt(nn);
+  for (int d = 0; d < D; ++d) unit.values[3 * k + d] = nn > 0 ? normal.values[3 * k + d] / len : 0.0;
+  return len;
+}
+
 // The wall particles with their normals (the vector to the nearest point of the wall's face,
 // mDBC's ghost node at x + 2 normal; its unit vector; the distance) for ParaView: Glyph by
 // "unit_normal" to see them.
 void write_normals(const std::string& path, const SolverSetup& s) {
-  const int D = s.dim;
   const size_t m = s.n_boundary();
   std::vector<double> pos(3 * m, 0.0);
   PointArray normal{"normal", 3, std::vector<double>(3 * m, 0.0)}, unit{"unit_normal", 3, std::vector<double>(3 * m, 0.0)},
       dist{"distance", 1, std::vector<double>(m, 0.0)};
-  for (size_t i = 0; i < m; ++i) {
-    double nn = 0;
-    for (int d = 0; d < D; ++d) {
-      pos[3 * i + d] = s.boundary_pos[i * D + d];
-      const double v = s.boundary_normal.empty() ? 0.0 : s.boundary_normal[i * D + d];
-      normal.values[3 * i + d] = v;
-      nn += v * v;
-    }
-    dist.values[i] = std::sqrt(nn);
-    for (int d = 0; d < D; ++d) unit.values[3 * i + d] = nn > 0 ? normal.values[3 * i + d] / dist.values[i] : 0.0;
-  }
+  for (size_t i = 0; i < m; ++i) dist.values[i] = put_wall_particle(s, i, i, pos, normal, unit);
   try {
     write_points_vtp(path, pos, {normal, unit, dist});
   } catch (const std::exception& e) {
@@ -94,15 +100,20 @@ void write_normals(const std::string& path, const SolverSetup& s) {
 void print_parts(const std::vector<GeometryPartReport>& parts) {
   if (parts.empty()) return;
   fmt::print("geometry    {} part{}:\n", parts.size(), parts.size() == 1 ? "" : "s");
-  fmt::print("  {:<16} {:<6} {:>10} {:>11} {:>13} {:>13} {:>9} {:>8}\n", "name", "role", "triangles", "particles",
-             "particle m^3", "mesh m^3", "fill/mesh", "seconds");
+  fmt::print("  {:<16} {:<6} {:>10} {:>11} {:>13} {:>13} {:>9} {:>8} {:>9}\n", "name", "role", "triangles",
+             "particles", "particle m^3", "mesh m^3", "fill/mesh", "seconds", "peak MiB");
   for (const GeometryPartReport& p : parts) {
     const std::string ratio = p.role == "fluid" && p.mesh_volume > 0
                                   ? fmt::format("{:+.3f} %", 100.0 * (p.particle_volume / p.mesh_volume - 1))
                                   : std::string("-");
-    fmt::print("  {:<16} {:<6} {:>10} {:>11} {:>13.6g} {:>13.6g} {:>9} {:>8.3f}\n", p.name, p.role, p.triangles,
-               p.particles, p.particle_volume, p.mesh_volume, ratio, p.seconds);
+    fmt::print("  {:<16} {:<6} {:>10} {:>11} {:>13.6g} {:>13.6g} {:>9} {:>8.3f} {:>9.0f}\n", p.name, p.role,
+               p.triangles, p.particles, p.particle_volume, p.mesh_volume, ratio, p.seconds, p.peak_mib);
   }
+  // Zero-area triangles are never crossed by a lattice row: harmless, but a sign of a mesh
+  // exported carelessly, worth a look before trusting its volume.
+  for (const GeometryPartReport& p : parts)
+    if (p.degenerate_triangles)
+      fmt::print("  {}: {} of its {} triangles have zero area (ignored)\n", p.name, p.degenerate_triangles, p.triangles);
 }
 
 // Every particle of the case for ParaView: "type" 0 fluid, 1 wall; the walls' "normal" (the
@@ -116,16 +127,8 @@ void write_preview(const std::string& path, const SolverSetup& s) {
   for (size_t i = 0; i < nf; ++i)
     for (int d = 0; d < D; ++d) pos[3 * i + d] = s.fluid_pos[i * D + d];
   for (size_t i = 0; i < nb; ++i) {
-    const size_t k = nf + i;
-    type.values[k] = 1;
-    double nn = 0;
-    for (int d = 0; d < D; ++d) {
-      pos[3 * k + d] = s.boundary_pos[i * D + d];
-      const double v = s.boundary_normal.empty() ? 0.0 : s.boundary_normal[i * D + d];
-      normal.values[3 * k + d] = v;
-      nn += v * v;
-    }
-    for (int d = 0; d < D; ++d) unit.values[3 * k + d] = nn > 0 ? normal.values[3 * k + d] / std::sqrt(nn) : 0.0;
+    type.values[nf + i] = 1;
+    put_wall_particle(s, i, nf + i, pos, normal, unit);
   }
   try {
     write_points_vtp(path, pos, {type, normal, unit});

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <unordered_map>
+
+#include <sys/resource.h>
 
 #include <fmt/format.h>
 
@@ -11,6 +14,7 @@
 #include "case/input_error.hpp"
 #include "geometry/lattice_fill.hpp"
 #include "geometry/mesh_checks.hpp"
+#include "geometry/mesh_distance.hpp"
 #include "geometry/mesh_inside.hpp"
 #include "geometry/mesh_reader.hpp"
 #include "geometry/mesh_transform.hpp"
@@ -74,6 +78,51 @@ class NearPoints {
   std::unordered_multimap<uint64_t, size_t> grid_;
 };
 
+
+// The fluid points part `part` appended, [begin, end) of the fluid list.
+struct FluidRange {
+  size_t begin, end, part;
+};
+
+// The process' peak resident memory so far [MiB] (Linux reports ru_maxrss in KiB).
+double peak_rss_mib() {
+  struct rusage u {};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;
+}
+
+// A fluid mesh is the water's own shape: where it reaches into a wall's solid further than the
+// lattice's half spacing (a point on a shared face may fall either way), the two meshes disagree
+// and dropping the overlap silently would change the water's volume. A fluid box, by contrast,
+// is meant to be clipped by the walls ("fill up to z = 0.3 inside the tank mesh").
+void check_fluid_meets_walls(const CaseConfig& c, const std::vector<geometry::TriangleMesh>& meshes,
+                             const std::vector<Vec3d>& fluid, const std::vector<FluidRange>& fluid_from,
+                             const std::vector<size_t>& wall_parts, const std::vector<geometry::RowCrossings>& solids) {
+  for (size_t w = 0; w < wall_parts.size(); ++w) {
+    std::unique_ptr<geometry::NearSurface> surface;  // built only where a point is inside
+    for (const FluidRange& f : fluid_from) {
+      size_t deep = 0;
+      Vec3d first{0, 0, 0};
+      for (size_t i = f.begin; i < f.end; ++i) {
+        if (!solids[w].inside(fluid[i])) continue;
+        if (!surface) surface = std::make_unique<geometry::NearSurface>(meshes[wall_parts[w]], 0.5 * c.dx);
+        geometry::P3 q;
+        double dist;
+        if (surface->nearest(fluid[i], q, dist)) continue;  // within dx/2 of the wall's face
+        if (deep++ == 0) first = fluid[i];
+      }
+      if (deep)
+        throw InputError(c.source, 0, fmt::format("geometry[{}].file", f.part), "",
+                         fmt::format("{}: the fluid part '{}' overlaps the wall part '{}' (geometry[{}]): {} of its "
+                                     "{} lattice points lie inside the wall's solid, deeper than dx/2, the first at "
+                                     "{}; make the fluid mesh end at the wall's face (a fluid box may overlap walls: "
+                                     "it is clipped)",
+                                     c.geometry[f.part].path, c.geometry[f.part].name, c.geometry[wall_parts[w]].name,
+                                     wall_parts[w], deep, f.end - f.begin, point_text(first)));
+    }
+  }
+}
+
 }  // namespace
 
 Vec3d geometry_lattice_origin(const CaseConfig& c) { return c.domain.min; }
@@ -97,6 +146,13 @@ geometry::TriangleMesh load_part(const CaseConfig& c, const GeometrySpec& g) {
                                         "surface to have an inside",
                                         g.path, open.count, open.count == 1 ? "" : "s", point_text(open.first_a),
                                         point_text(open.first_b), g.role));
+  // Zero-area triangles are never crossed, so a few are harmless (check counts them); a mesh of
+  // nothing else (collinear corners, a polyline exported as triangles) has no surface at all.
+  const size_t degenerate = geometry::degenerate_triangles(m);
+  if (degenerate == m.size())
+    throw PartError("file", fmt::format("{}: the mesh is degenerate: all {} triangle{} have zero area (collinear or "
+                                        "repeated corners), so it has no surface to fill or wall",
+                                        g.path, m.size(), m.size() == 1 ? "" : "s"));
   const geometry::Bounds b = geometry::bounds(m);
   for (int d = 0; d < 3; ++d)
     if (b.min[d] < c.domain.min[d] || b.max[d] > c.domain.max[d])
@@ -118,6 +174,7 @@ GeometryParticles add_geometry_parts(const CaseConfig& c, std::vector<Vec3d>& fl
   std::vector<geometry::TriangleMesh> meshes;
   meshes.reserve(c.geometry.size());
   std::vector<size_t> fluid_parts, wall_parts, void_parts;
+  std::vector<FluidRange> fluid_from;  // which fluid points each fluid part appended
   // The box walls' particles ([tank], [[wall]]), which lie on lattices of their own: a mesh wall
   // leaves out its points within dx/2 of one of them (an obstacle standing on a box tank's floor).
   const std::vector<Vec3d> box_walls = boundary;
@@ -131,7 +188,11 @@ GeometryParticles add_geometry_parts(const CaseConfig& c, std::vector<Vec3d>& fl
       throw InputError(c.source, 0, fmt::format("geometry[{}].{}", i, e.key), "", e.what());
     }
     const geometry::TriangleMesh& m = meshes.back();
-    GeometryPartReport rep{g.name, g.role, g.path, m.size(), 0, geometry::enclosed_volume(m), 0, 0};
+    GeometryPartReport rep;
+    rep.name = g.name, rep.role = g.role, rep.file = g.path;
+    rep.triangles = m.size();
+    rep.degenerate_triangles = geometry::degenerate_triangles(m);
+    rep.mesh_volume = geometry::enclosed_volume(m);
     if (g.role == "wall") {
       const int layers = g.layers > 0 ? g.layers : support_layers(c);
       geometry::WallFill w = geometry::fill_wall(m, lat, layers * c.dx);
@@ -167,12 +228,22 @@ GeometryParticles add_geometry_parts(const CaseConfig& c, std::vector<Vec3d>& fl
         for (int d = 0; d < 3; ++d) col.min[d] -= c.dx / 2, col.max[d] += c.dx / 2;
         r.fluid_columns.push_back(col);
       }
+      fluid_from.push_back({fluid.size(), fluid.size() + pts.size(), i});
       fluid.insert(fluid.end(), pts.begin(), pts.end());
       fluid_parts.push_back(i);
     } else {
       void_parts.push_back(i);  // applied below, to the particles of every part
     }
+    // A fluid or wall part that holds no lattice point is a mistake (a solid thinner than dx, a
+    // mesh in the wrong units, a wall wholly inside an earlier one): stop rather than run without it.
+    if (g.role != "void" && rep.particles == 0)
+      throw InputError(c.source, 0, fmt::format("geometry[{}].file", i), "",
+                       fmt::format("{}: the {} part '{}' holds no lattice point at dx = {:g} (its solid is thinner "
+                                   "than dx, in other units than the case (see scale), or wholly inside an earlier "
+                                   "{})",
+                                   g.path, g.role, g.name, c.dx, g.role == "wall" ? "wall" : "fluid part or box"));
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rep.peak_mib = peak_rss_mib();
     r.parts.push_back(rep);
   }
   // No fluid inside a wall's solid: a fluid box may overlap a mesh tank's walls ("fill up to
@@ -180,6 +251,7 @@ GeometryParticles add_geometry_parts(const CaseConfig& c, std::vector<Vec3d>& fl
   if (!wall_parts.empty()) {
     std::vector<geometry::RowCrossings> solids;
     for (size_t k : wall_parts) solids.emplace_back(meshes[k]);
+    check_fluid_meets_walls(c, meshes, fluid, fluid_from, wall_parts, solids);
     keep_if(fluid, nullptr, [&](const Vec3d& p) {
       for (const auto& s : solids)
         if (s.inside(p)) return false;
@@ -192,6 +264,7 @@ GeometryParticles add_geometry_parts(const CaseConfig& c, std::vector<Vec3d>& fl
     r.parts[k].particles = keep_if(fluid, nullptr, [&](const Vec3d& p) { return !in.inside(p); }) +
                            keep_if(boundary, &normal, [&](const Vec3d& p) { return !in.inside(p); });
     r.parts[k].seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.parts[k].peak_mib = peak_rss_mib();
   }
   for (GeometryPartReport& p : r.parts) p.particle_volume = double(p.particles) * cell;
   return r;

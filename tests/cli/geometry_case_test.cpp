@@ -155,6 +155,40 @@ TEST_F(GeometryCase, ErrorsNameTheFileAndKey) {
                {"geometry[0].file", "3D case"});
 }
 
+// The mistakes a mesh case can hold that are not the file's fault: a mesh of zero-area
+// triangles, a part too thin for the lattice, fluid that reaches into a wall. A fluid mesh that
+// ends at a wall's face, even on a lattice plane, is fine.
+TEST_F(GeometryCase, DegenerateThinAndOverlappingPartsAreErrors) {
+  TriangleMesh flat;  // collinear corners, each triangle twice: closed by its edges, no area
+  flat.vertices = {{0, 0, 0}, {0.05, 0, 0}, {0.1, 0, 0}};
+  flat.triangles = {{0, 1, 2}, {0, 2, 1}};
+  write_stl_binary((dir / "flat.stl").string(), flat);
+  expect_error(case_text("[[geometry]]\nfile = \"flat.stl\"\n"), {"geometry[0].file", "flat.stl", "degenerate",
+                                                                  "all 2 triangles have zero area"});
+  // 1 mm thick between the lattice planes z = -2.5 mm and 2.5 mm (dx = 5 mm).
+  write_stl_binary((dir / "plate.stl").string(), box_mesh({-0.1, -0.1, 0.0}, {0.1, 0.1, 0.001}));
+  const std::string fluid = "[[fluid]]\nmin = [-0.1, -0.1, 0.05]\nmax = [0.1, 0.1, 0.1]\n";
+  expect_error(case_text("[[geometry]]\nname = \"plate\"\nfile = \"plate.stl\"\nrole = \"wall\"\n", fluid),
+               {"geometry[0].file", "plate.stl", "the wall part 'plate' holds no lattice point at dx = 0.005"});
+  // The ball of water half inside a wall block.
+  write_stl_binary((dir / "block.stl").string(), box_mesh({0.0, -0.15, -0.15}, {0.15, 0.15, 0.15}));
+  expect_error(case_text("[[geometry]]\nname = \"water\"\nfile = \"sphere.stl\"\n"
+                         "[[geometry]]\nname = \"block\"\nfile = \"block.stl\"\nrole = \"wall\"\nlayers = 2\n"),
+               {"geometry[0].file", "sphere.stl", "the fluid part 'water' overlaps the wall part 'block' (geometry[1])",
+                "deeper than dx/2, the first at ("});
+  // Water and wall meeting at x = 2.5 mm, a lattice plane: no overlap.
+  write_stl_binary((dir / "left.stl").string(), box_mesh({-0.1, -0.1, -0.1}, {0.0025, 0.1, 0.1}));
+  write_stl_binary((dir / "right.stl").string(), box_mesh({0.0025, -0.1, -0.1}, {0.1, 0.1, 0.1}));
+  std::vector<GeometryPartReport> parts;
+  const SolverSetup s = build_setup(read(case_text("[[geometry]]\nfile = \"left.stl\"\n[[geometry]]\n"
+                                                   "file = \"right.stl\"\nrole = \"wall\"\nlayers = 2\n")),
+                                    &parts);
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_GT(s.n_fluid(), 0u);
+  EXPECT_GT(parts[0].peak_mib, 0);
+  EXPECT_EQ(parts[1].degenerate_triangles, 0u);
+}
+
 TEST_F(GeometryCase, WrittenCaseReadsBackWithTheAbsolutePath) {
   const CaseConfig c = read(case_text("[[geometry]]\nfile = \"sphere.stl\"\nrotate = [0, 0, 45]\n"));
   const std::string text = write_case_toml(c);
