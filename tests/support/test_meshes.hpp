@@ -88,6 +88,33 @@ inline TriangleMesh box_mesh(const P3& lo, const P3& hi) {
   return m;
 }
 
+// A tank open at the top as one closed solid: the box [-t, L+t] x [-t, W+t] x [-floor, H] less
+// the cavity [0, L] x [0, W] x [0, H] (scripts/make_meshes.py's tank, which the shipped
+// cases/meshes/tank.stl is). Its seams run along the cavity's edges and corners.
+inline TriangleMesh open_tank(double L, double W, double H, double t, double floor) {
+  TriangleMesh m;
+  const double o[4][2] = {{-t, -t}, {L + t, -t}, {L + t, W + t}, {-t, W + t}};  // counter-clockwise from +z
+  const double in[4][2] = {{0, 0}, {L, 0}, {L, W}, {0, W}};
+  for (const auto& q : o) m.vertices.push_back({q[0], q[1], -floor});
+  for (const auto& q : o) m.vertices.push_back({q[0], q[1], H});
+  for (const auto& q : in) m.vertices.push_back({q[0], q[1], 0});
+  for (const auto& q : in) m.vertices.push_back({q[0], q[1], H});
+  const uint32_t ob = 0, ot = 4, ib = 8, it = 12;
+  auto quad = [&](uint32_t a, uint32_t b, uint32_t c, uint32_t d) {  // counter-clockwise seen from outside
+    m.triangles.push_back({a, b, c});
+    m.triangles.push_back({a, c, d});
+  };
+  quad(ob + 0, ob + 3, ob + 2, ob + 1);  // outer bottom
+  quad(ib + 0, ib + 1, ib + 2, ib + 3);  // cavity floor
+  for (uint32_t k = 0; k < 4; ++k) {
+    const uint32_t n = (k + 1) % 4;
+    quad(ob + k, ob + n, ot + n, ot + k);  // outer side
+    quad(ib + n, ib + k, it + k, it + n);  // cavity side
+    quad(ot + k, ot + n, it + n, it + k);  // rim
+  }
+  return m;
+}
+
 inline void write_stl_binary(const std::string& path, const TriangleMesh& m) {
   std::ofstream o(path, std::ios::binary);
   char header[80] = "gridsph test mesh (binary STL)";
