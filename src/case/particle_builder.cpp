@@ -5,6 +5,7 @@
 #include <cmath>
 #include <type_traits>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <fmt/format.h>
 
@@ -75,31 +76,48 @@ Points remove_near(const Points& fluid, const Points& boundary, int dim, double 
   auto key = [](int64_t a, int64_t b, int64_t c) {
     return uint64_t(a) * 0x9E3779B97F4A7C15ull ^ uint64_t(b) * 0xC2B2AE3D27D4EB4Full ^ uint64_t(c) * 0x165667B19E3779F9ull;
   };
+  const int ry = dim > 1 ? 1 : 0, rz = dim > 2 ? 1 : 0;
   std::unordered_multimap<uint64_t, size_t> grid;
+  // The cells next to a boundary point (its own and its neighbours): a fluid point in none of
+  // them is far from every wall, and one lookup tells (most fluid is: 10^7 points in a mesh case
+  // took 27 lookups each, 30 s, before). A key collision only sends a point to the exact test.
+  std::unordered_set<uint64_t> near_cells;
   grid.reserve(boundary.size());
+  near_cells.reserve(boundary.size() * 4);
   for (size_t i = 0; i < boundary.size(); ++i) {
     const Vec3d& p = boundary[i];
-    grid.emplace(key(cell(p, 0), dim > 1 ? cell(p, 1) : 0, dim > 2 ? cell(p, 2) : 0), i);
+    const int64_t c[3] = {cell(p, 0), dim > 1 ? cell(p, 1) : 0, dim > 2 ? cell(p, 2) : 0};
+    grid.emplace(key(c[0], c[1], c[2]), i);
+    for (int dz = -rz; dz <= rz; ++dz)
+      for (int dy = -ry; dy <= ry; ++dy)
+        for (int dxi = -1; dxi <= 1; ++dxi) near_cells.insert(key(c[0] + dxi, c[1] + dy, c[2] + dz));
   }
-  Points kept;
-  kept.reserve(fluid.size());
-  const int ry = dim > 1 ? 1 : 0, rz = dim > 2 ? 1 : 0;
-  for (const Vec3d& p : fluid) {
-    int64_t c[3] = {cell(p, 0), dim > 1 ? cell(p, 1) : 0, dim > 2 ? cell(p, 2) : 0};
-    bool near = false;
-    for (int dz = -rz; dz <= rz && !near; ++dz)
-      for (int dy = -ry; dy <= ry && !near; ++dy)
-        for (int dxi = -1; dxi <= 1 && !near; ++dxi) {
+  // A flag per point in parallel (the containers are only read), then the kept points in order:
+  // the same result for any thread count.
+  std::vector<uint8_t> near(fluid.size(), 0);
+#pragma omp parallel for schedule(static)
+  for (size_t k = 0; k < fluid.size(); ++k) {
+    const Vec3d& p = fluid[k];
+    const int64_t c[3] = {cell(p, 0), dim > 1 ? cell(p, 1) : 0, dim > 2 ? cell(p, 2) : 0};
+    if (!near_cells.count(key(c[0], c[1], c[2]))) continue;
+    bool hit = false;
+    for (int dz = -rz; dz <= rz && !hit; ++dz)
+      for (int dy = -ry; dy <= ry && !hit; ++dy)
+        for (int dxi = -1; dxi <= 1 && !hit; ++dxi) {
           auto range = grid.equal_range(key(c[0] + dxi, c[1] + dy, c[2] + dz));
-          for (auto it = range.first; it != range.second && !near; ++it) {
+          for (auto it = range.first; it != range.second && !hit; ++it) {
             const Vec3d& q = boundary[it->second];
             double r2 = 0;
             for (int d = 0; d < dim; ++d) r2 += (p[d] - q[d]) * (p[d] - q[d]);
-            near = r2 < r * r;
+            hit = r2 < r * r;
           }
         }
-    if (!near) kept.push_back(p);
+    near[k] = hit;
   }
+  Points kept;
+  kept.reserve(fluid.size());
+  for (size_t k = 0; k < fluid.size(); ++k)
+    if (!near[k]) kept.push_back(fluid[k]);
   return kept;
 }
 
