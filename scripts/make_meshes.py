@@ -16,6 +16,10 @@ spheric2_obstacle.stl (ASCII STL): SPHERIC Test 2's box (Kleefsman et al. 2005),
   (cases/spheric2_mesh_3d.toml).
 cylinder.ply (ASCII PLY): a vertical cylinder standing on the tank's floor, the obstacle the
   surge hits; `segments` sides and two capped ends (fans around a centre vertex).
+ramp.obj (OBJ): a wedge across the tank (cases/dam_break_ramp_3d.toml) that the surge runs up:
+  its slope rises from the floor at x = 2a to a/2 at x = 3a, where it drops vertically; the prism
+  reaches into the tank's walls and floor, so its only faces in the water are the slope and the
+  drop (the wall particles in the tank's solid are the tank's).
 Each mesh is checked before it is written: every edge is used by exactly two triangles (closed),
 and its volume is the analytic one.
 """
@@ -127,6 +131,29 @@ def write_ply(path, v, f):
             o.write(f"3 {tri[0]} {tri[1]} {tri[2]}\n")
 
 
+def ramp(x0, x1, height, W=W, t=WALL):
+    """A triangular prism along y over [-t, W + t]: in (x, z) the slope from (x0, 0) to (x1, height)
+    continued down to z = -t, the vertical face x = x1, and the base z = -t."""
+    xs = x0 - t * (x1 - x0) / height  # where the slope meets z = -t
+    tri = [(xs, -t), (x1, -t), (x1, height)]  # counter-clockwise seen from -y
+    v = [(x, -t, z) for x, z in tri] + [(x, W + t, z) for x, z in tri]
+    f = [(0, 1, 2), (3, 5, 4),           # the ends at y = -t (facing -y) and y = W + t (facing +y)
+         (0, 3, 4), (0, 4, 1),           # base, facing -z
+         (1, 4, 5), (1, 5, 2),           # the drop x = x1, facing +x
+         (2, 5, 3), (2, 3, 0)]           # the slope, facing up and upstream
+    volume = 0.5 * (x1 - xs) * (height + t) * (W + 2 * t)
+    return np.array(v, float), np.array(f, int), volume
+
+
+def write_obj(path, v, f):
+    with open(path, "w") as o:
+        o.write("# gridsph scripts/make_meshes.py\n")
+        for p in v:
+            o.write(f"v {p[0]!r} {p[1]!r} {p[2]!r}\n")
+        for tri in f:
+            o.write(f"f {tri[0] + 1} {tri[1] + 1} {tri[2] + 1}\n")
+
+
 def write_beach(path, length=0.8, width=0.1, cell=0.02):
     nx, ny = int(round(length / cell)) + 1, int(round(width / cell)) + 1
     x = np.arange(nx) * cell
@@ -157,6 +184,9 @@ def main():
     v, f, vol = cylinder((2.5 * A, 0.5 * A, 0.0), 0.25 * A, 1.5 * A)
     check("cylinder.ply", v, f, vol)
     write_ply(os.path.join(args.out, "cylinder.ply"), v, f)
+    v, f, vol = ramp(2 * A, 3 * A, 0.5 * A)
+    check("ramp.obj", v, f, vol)
+    write_obj(os.path.join(args.out, "ramp.obj"), v, f)
 
 
 if __name__ == "__main__":

@@ -85,8 +85,10 @@ TEST(CaseBuilder, WallsAndRemovalNearBoundary) {
   EXPECT_GE(min_gap(s), 0.5 * c.dx);
 }
 
+// Brute force against the builder's hashed removal, also with mesh walls (the ramp's slope cuts
+// the lattice at an angle) and a height map's.
 TEST(CaseBuilder, NoFluidWithinHalfDxOfABoundaryInShippedCases) {
-  for (const char* name : {"dam_break_2d", "hydrostatic_tank_2d", "dam_break_3d"}) {
+  for (const char* name : {"dam_break_2d", "hydrostatic_tank_2d", "dam_break_3d", "dam_break_ramp_3d", "beach_3d"}) {
     CaseConfig c = read_case_file(source_file(std::string("cases/") + name + ".toml"));
     SolverSetup s = build_setup(c);
     EXPECT_GE(min_gap(s), 0.5 * c.dx * (1 - 1e-12)) << name;
