@@ -58,9 +58,7 @@ std::string vector_isa() {
 #endif
 }
 
-}  // namespace
-
-CpuFacts cpu_facts() {
+CpuFacts read_cpu_facts() {
   CpuFacts f;
   std::ifstream in("/proc/cpuinfo");
   std::string line;
@@ -92,6 +90,14 @@ CpuFacts cpu_facts() {
   f.lanes_grid = GridPolicy::cpu_lanes;
   f.lanes_gridf = GridFloatPolicy::cpu_lanes;
   return f;
+}
+
+}  // namespace
+
+CpuFacts cpu_facts() {
+  // The CPU does not change under a running process: read /proc/cpuinfo once, not per bench result.
+  static const CpuFacts facts = read_cpu_facts();
+  return facts;
 }
 
 std::string format_cpu_facts(const CpuFacts& f) {

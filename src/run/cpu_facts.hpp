@@ -16,7 +16,7 @@ struct CpuFacts {
   int lanes_double = 0, lanes_single = 0, lanes_grid = 0, lanes_gridf = 0;  // SIMD chunk widths
 };
 
-// Read once per call from /proc/cpuinfo (empty fields where it is absent).
+// Read from /proc/cpuinfo on the first call, then kept (empty fields where it is absent).
 CpuFacts cpu_facts();
 // One line for bench: "AMD EPYC (AuthenticAMD family 25 model 1: Zen 3); code -march=native, AVX2; chunk lanes ...".
 std::string format_cpu_facts(const CpuFacts& f);
