@@ -79,18 +79,22 @@ Points remove_near(const Points& fluid, const Points& boundary, int dim, double 
   const int ry = dim > 1 ? 1 : 0, rz = dim > 2 ? 1 : 0;
   std::unordered_multimap<uint64_t, size_t> grid;
   // The cells next to a boundary point (its own and its neighbours): a fluid point in none of
-  // them is far from every wall, and one lookup tells (most fluid is: 10^7 points in a mesh case
-  // took 27 lookups each, 30 s, before). A key collision only sends a point to the exact test.
+  // them is far from every wall, and one lookup tells. Worth its 27 inserts per boundary point
+  // where the fluid outnumbers the walls (10^7 points in a mesh case took 27 lookups each, 30 s,
+  // without it), not in a small case with thick mesh walls. A key collision only sends a point
+  // to the exact test.
+  const bool prefilter = fluid.size() > 4 * boundary.size();
   std::unordered_set<uint64_t> near_cells;
   grid.reserve(boundary.size());
-  near_cells.reserve(boundary.size() * 4);
+  if (prefilter) near_cells.reserve(boundary.size() * 4);
   for (size_t i = 0; i < boundary.size(); ++i) {
     const Vec3d& p = boundary[i];
     const int64_t c[3] = {cell(p, 0), dim > 1 ? cell(p, 1) : 0, dim > 2 ? cell(p, 2) : 0};
     grid.emplace(key(c[0], c[1], c[2]), i);
-    for (int dz = -rz; dz <= rz; ++dz)
-      for (int dy = -ry; dy <= ry; ++dy)
-        for (int dxi = -1; dxi <= 1; ++dxi) near_cells.insert(key(c[0] + dxi, c[1] + dy, c[2] + dz));
+    if (prefilter)
+      for (int dz = -rz; dz <= rz; ++dz)
+        for (int dy = -ry; dy <= ry; ++dy)
+          for (int dxi = -1; dxi <= 1; ++dxi) near_cells.insert(key(c[0] + dxi, c[1] + dy, c[2] + dz));
   }
   // A flag per point in parallel (the containers are only read), then the kept points in order:
   // the same result for any thread count.
@@ -99,7 +103,7 @@ Points remove_near(const Points& fluid, const Points& boundary, int dim, double 
   for (size_t k = 0; k < fluid.size(); ++k) {
     const Vec3d& p = fluid[k];
     const int64_t c[3] = {cell(p, 0), dim > 1 ? cell(p, 1) : 0, dim > 2 ? cell(p, 2) : 0};
-    if (!near_cells.count(key(c[0], c[1], c[2]))) continue;
+    if (prefilter && !near_cells.count(key(c[0], c[1], c[2]))) continue;
     bool hit = false;
     for (int dz = -rz; dz <= rz && !hit; ++dz)
       for (int dy = -ry; dy <= ry && !hit; ++dy)
