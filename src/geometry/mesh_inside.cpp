@@ -66,9 +66,13 @@ void RowCrossings::crossings(double y, double z, std::vector<double>& xs) const 
     if (s0 != s1 || s1 != s2) continue;
     const double sum = w[0] + w[1] + w[2];
     if (sum == 0) continue;  // a triangle parallel to x (edge-on)
-    double x = 0;
-    for (int j = 0; j < 3; ++j) x += w[j] * mesh_.vertices[mesh_.triangles[t][size_t(j)]][0];
-    xs.push_back(x / sum);
+    // Relative to corner 0, so that a face in a plane x = const crosses at exactly that x: the
+    // weighted mean of three equal x's, sum(w_j x_j) / sum(w_j), rounds to another x for about a
+    // third of the rows, and two parts touching in such a plane then both took, or both left,
+    // the lattice points in it (bench/geometry/README.md, box8).
+    const double x0 = mesh_.vertices[mesh_.triangles[t][0]][0];
+    const double x1 = mesh_.vertices[mesh_.triangles[t][1]][0] - x0, x2 = mesh_.vertices[mesh_.triangles[t][2]][0] - x0;
+    xs.push_back(x0 + (w[1] * x1 + w[2] * x2) / sum);
   }
   std::sort(xs.begin(), xs.end());
 }

@@ -2,6 +2,7 @@
 // volume checks, the watertight inside test and the fills, on meshes made here.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cstring>
 #include <random>
@@ -181,6 +182,37 @@ TEST(GeometryMesh, BoxMeshFillsLikeABoxEvenThroughItsEdges) {
   TriangleMesh r = b;
   place(r, Placement{1, {30, 0, 0}, {0, 0, 0}});
   for (const P3& p : fill_inside(r, l)) EXPECT_LT(std::abs(p[0]), 0.5);
+}
+
+// A box cut into 2 x 2 x 2 boxes along lattice planes, each filled on its own (an assembly of
+// touching parts): every lattice point of the big box, those on the cuts included, belongs to
+// exactly one part. The cut perpendicular to x (the rows' direction) once gave about 2 % of its
+// points to both parts or to neither: the crossing's x, a weighted mean of three equal x's, did
+// not round back to the plane's x (bench/geometry/README.md, box8).
+TEST(GeometryMesh, TouchingBoxesOnLatticePlanesShareEveryPointOnce) {
+  const Lattice l = lattice_over(0.0, 1.9, 0.1);
+  const int64_t lo = 2, cut = 8, hi = 15;  // lattice indices: the big box's faces and the cuts
+  std::map<std::array<long, 3>, int> claims;
+  for (int part = 0; part < 8; ++part) {
+    int64_t a[3], b[3];
+    for (int d = 0; d < 3; ++d) {
+      const bool upper = (part >> d) & 1;
+      a[d] = upper ? cut : lo, b[d] = upper ? hi : cut;
+    }
+    // Corners on lattice points, bit for bit as the lattice computes them.
+    const TriangleMesh box = box_mesh(l.point(a[0], a[1], a[2]), l.point(b[0], b[1], b[2]));
+    for (const P3& p : fill_inside(box, l))
+      ++claims[{std::lround(p[0] / l.dx - 0.5), std::lround(p[1] / l.dx - 0.5), std::lround(p[2] / l.dx - 0.5)}];
+  }
+  size_t on_cuts = 0;
+  for (int64_t i = lo + 1; i < hi; ++i)
+    for (int64_t j = lo + 1; j < hi; ++j)
+      for (int64_t k = lo + 1; k < hi; ++k) {
+        const auto it = claims.find({long(i), long(j), long(k)});
+        EXPECT_EQ(it == claims.end() ? 0 : it->second, 1) << i << " " << j << " " << k;
+        on_cuts += (i == cut || j == cut || k == cut);
+      }
+  EXPECT_EQ(on_cuts, 12u * 12 * 12 - 11u * 11 * 11);
 }
 
 TEST(GeometryMesh, ClosestPointOnATriangle) {
