@@ -45,13 +45,28 @@ std::vector<Out> each_inside(const TriangleMesh& m, const Lattice& l, Keep&& kee
   return layer;
 }
 
+// The layers' vectors (field(layer)) one after the other, copied in parallel into their places
+// and each freed once copied: the order is the layers', whatever the threads, and the peak holds
+// the result and what is left of the layers rather than a growing vector's doubling.
+template <class Layer, class Field>
+std::vector<P3> join(std::vector<Layer>& layers, Field&& field) {
+  std::vector<size_t> at(layers.size() + 1, 0);
+  for (size_t k = 0; k < layers.size(); ++k) at[k + 1] = at[k] + field(layers[k]).size();
+  std::vector<P3> r(at.back());
+#pragma omp parallel for schedule(dynamic)
+  for (size_t k = 0; k < layers.size(); ++k) {
+    std::vector<P3>& v = field(layers[k]);
+    std::copy(v.begin(), v.end(), r.begin() + std::ptrdiff_t(at[k]));
+    std::vector<P3>().swap(v);
+  }
+  return r;
+}
+
 }  // namespace
 
 std::vector<P3> fill_inside(const TriangleMesh& m, const Lattice& l) {
   auto layers = each_inside<std::vector<P3>>(m, l, [](const P3& p, std::vector<P3>& out) { out.push_back(p); });
-  std::vector<P3> r;
-  for (auto& v : layers) r.insert(r.end(), v.begin(), v.end());
-  return r;
+  return join(layers, [](std::vector<P3>& v) -> std::vector<P3>& { return v; });
 }
 
 WallFill fill_wall(const TriangleMesh& m, const Lattice& l, double thickness) {
@@ -64,10 +79,8 @@ WallFill fill_wall(const TriangleMesh& m, const Lattice& l, double thickness) {
     out.normals.push_back({q[0] - p[0], q[1] - p[1], q[2] - p[2]});
   });
   WallFill r;
-  for (auto& v : layers) {
-    r.points.insert(r.points.end(), v.points.begin(), v.points.end());
-    r.normals.insert(r.normals.end(), v.normals.begin(), v.normals.end());
-  }
+  r.normals = join(layers, [](WallFill& w) -> std::vector<P3>& { return w.normals; });
+  r.points = join(layers, [](WallFill& w) -> std::vector<P3>& { return w.points; });
   return r;
 }
 
