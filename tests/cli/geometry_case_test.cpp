@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 
 #include "case/case_reader.hpp"
@@ -187,6 +188,29 @@ TEST_F(GeometryCase, DegenerateThinAndOverlappingPartsAreErrors) {
   EXPECT_GT(s.n_fluid(), 0u);
   EXPECT_GT(parts[0].peak_mib, 0);
   EXPECT_EQ(parts[1].degenerate_triangles, 0u);
+}
+
+// A height map as CSV makes the same wall as the same heights as an ESRI grid.
+TEST_F(GeometryCase, CsvHeightMapWallsLikeTheEsriGrid) {
+  std::string csv = "x,y,z\n", asc = "ncols 5\nnrows 4\nxllcenter -0.1\nyllcenter -0.075\ncellsize 0.05\n";
+  for (int j = 3; j >= 0; --j) {  // ESRI: the northernmost row first
+    for (int i = 0; i < 5; ++i) {
+      const double x = -0.1 + 0.05 * i, y = -0.075 + 0.05 * j, z = -0.1 + 0.2 * (x + 0.1) * (x + 0.1);
+      csv += std::to_string(x) + "," + std::to_string(y) + "," + std::to_string(z) + "\n";
+      asc += std::to_string(z) + (i < 4 ? " " : "\n");
+    }
+  }
+  std::ofstream((dir / "bed.csv").string()) << csv;
+  std::ofstream((dir / "bed.asc").string()) << asc;
+  const std::string fluid = "[[fluid]]\nmin = [-0.1, -0.075, -0.05]\nmax = [0.1, 0.075, 0.0]\n";
+  auto walls = [&](const std::string& file) {
+    return build_setup(read(case_text("[[geometry]]\nfile = \"" + file + "\"\nrole = \"wall\"\nlayers = 2\n", fluid)));
+  };
+  const SolverSetup a = walls("bed.csv"), b = walls("bed.asc");
+  EXPECT_GT(a.n_boundary(), 500u);
+  EXPECT_EQ(a.n_boundary(), b.n_boundary());
+  EXPECT_EQ(a.n_fluid(), b.n_fluid());
+  for (size_t k = 0; k < a.boundary_pos.size(); ++k) ASSERT_NEAR(a.boundary_pos[k], b.boundary_pos[k], 1e-12) << k;
 }
 
 TEST_F(GeometryCase, WrittenCaseReadsBackWithTheAbsolutePath) {
