@@ -41,10 +41,10 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 # The subset: every emulated CUDA test but the long physics runs (thousands of steps; the walls' leak
-# and still-water runs took 440 s and 100 s each here, against a 600 s limit), the
-# emulated device's own tests (CudaEmu*), and the CPU backend's and the units' tests but the long
+# and still-water runs took 440 s and 100 s each here, against a 600 s limit; the mesh tank's dam
+# breaks, four modes on each backend, are of that kind), the emulated device's own tests (CudaEmu*), and the CPU backend's and the units' tests but the long
 # runs and the Python ones (they test the program's output, not memory safety). The nvcc compile
 # checks (CudaEmu*Nvcc) build nothing of ours with the sanitizers.
-long='MartinMoyce|HydrostaticTankStaysAtRest|DamBreakThroughWallImpact|SchemeStillWater|DynamicWallsLeak|DynamicWallsStill|PeriodicFlows|StillWaterInAPeriodicChannel|MeasuresValidation'
+long='MartinMoyce|HydrostaticTankStaysAtRest|DamBreakThroughWallImpact|SchemeStillWater|DynamicWallsLeak|DynamicWallsStill|PeriodicFlows|StillWaterInAPeriodicChannel|MeasuresValidation|MeshTankLeak|MeshTank.FlowsLikeTheBoxTank'
 cd build-sanitize
 ctest --output-on-failure --timeout 600 -j "$(nproc)" -E "($long)|^py\.|Nvcc" "$@"
