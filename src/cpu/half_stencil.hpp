@@ -137,6 +137,24 @@ struct Split {
 
 // Density sums, eq. (6) without the mass and the self term: afterwards own[i] + from_prev[i] is
 // sum_{j != i} W(r_ij) over fluid and boundary neighbours. Both must be zero on entry.
+// The position arrays' base pointers, copied out of a view into the pass' own locals. Read from
+// the view inside a lane loop, GCC did not see them as invariant in 3D: it formed every lane's
+// address as a 64-bit vector and gathered (12 gathers per 8-lane chunk of grid's density pass,
+// most of its time), where contiguous candidates need plain vector loads.
+template <class P, int D>
+struct PositionArrays {
+  typename P::Coord* x[D];
+  int32_t* cell[D];
+  template <class View>
+  explicit PositionArrays(const View& v) {
+    for (int d = 0; d < D; ++d) {
+      x[d] = v.x[d];
+      if constexpr (P::cell_relative) cell[d] = v.cell[d];
+      else cell[d] = nullptr;
+    }
+  }
+};
+
 // K: the kernel (the paper's cubic spline, or any of core/physics/kernel_list.hpp).
 // flatten (here and on force_half): every call inside, the row loops' lane lambdas and the pair
 // physics, is inlined into this function, whether or not it is inlined into its caller. In 3D
@@ -157,6 +175,7 @@ __attribute__((flatten)) static inline void density_half_with(int i, const CellR
   using Real = typename P::Real;
   constexpr int W = P::cpu_lanes;
   const auto pi = P::template load<D>(f.x, f.cell, i);
+  const PositionArrays<P, D> fp(f), bp(b);
   const K kern = kernel;
   const Real far = Real(4) * kern.support2;
   Real mine[W] = {};
@@ -168,7 +187,7 @@ __attribute__((flatten)) static inline void density_half_with(int i, const CellR
   };
   auto fluid = [&](int jb, int je, Real* out) {
     for_row_chunks_near<W>(
-        jb, je, f.n, [&](int l, int j) { return near(f.x, f.cell, l, j); },
+        jb, je, f.n, [&](int l, int j) { return near(fp.x, fp.cell, l, j); },
         [&](int l, int j, bool valid) {
           const Real r2 = valid ? lane_r2[l] : far;
           const Real w = kern.w(r2);
@@ -181,7 +200,7 @@ __attribute__((flatten)) static inline void density_half_with(int i, const CellR
     fluid(rows.rest.begin[r], rows.rest.end[r], sum.target(rows.rest.next_layer[r]));
   for (int r = 0; r < rows.wall.count; ++r)
     for_row_chunks_near<W>(
-        rows.wall.begin[r], rows.wall.end[r], b.n, [&](int l, int j) { return near(b.x, b.cell, l, j); },
+        rows.wall.begin[r], rows.wall.end[r], b.n, [&](int l, int j) { return near(bp.x, bp.cell, l, j); },
         [&](int l, int, bool valid) {
           const Real r2 = valid ? lane_r2[l] : far;
           mine[l] += kern.w(r2);
@@ -211,6 +230,7 @@ __attribute__((flatten)) static inline void force_half(int i, const CellRows<D>&
   constexpr int W = P::cpu_lanes;
   const Constants<Real, D> k = kref;  // a local copy: its fields are loop invariants to the vectoriser
   const auto me = ForceSubject<P, D>::load(i, f, g, k);
+  const PositionArrays<P, D> fp(f), bp(b);
   const Real far = Real(4) * k.kernel.support2;
   Real mine[D][W] = {};
   Real mine_mu[W] = {};
@@ -225,9 +245,9 @@ __attribute__((flatten)) static inline void force_half(int i, const CellRows<D>&
     Real* out[D];
     for (int d = 0; d < D; ++d) out[d] = acc[d].target(next_layer);
     Real* const out_mu = mu.target(next_layer);
-    for_row_chunks_near<W>(jb, je, f.n, [&](int, int j) { return near(f.x, f.cell, j, fluid_reach2); },
+    for_row_chunks_near<W>(jb, je, f.n, [&](int, int j) { return near(fp.x, fp.cell, j, fluid_reach2); },
                            [&](int l, int j, bool valid) {
-      const auto rij = P::pair_vector(me.pos, P::template load<D>(f.x, f.cell, j), g);
+      const auto rij = P::pair_vector(me.pos, P::template load<D>(fp.x, fp.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       Real vr = Real(0);
       for (int d = 0; d < D; ++d) vr += Real(me.v[d] - f.v[d][j]) * rij[d];
@@ -246,9 +266,9 @@ __attribute__((flatten)) static inline void force_half(int i, const CellRows<D>&
     fluid(rows.rest.begin[r], rows.rest.end[r], rows.rest.next_layer[r]);
   for (int r = 0; r < rows.wall.count; ++r)
     for_row_chunks_near<W>(rows.wall.begin[r], rows.wall.end[r], b.n,
-                           [&](int, int j) { return near(b.x, b.cell, j, wall_reach2); },
+                           [&](int, int j) { return near(bp.x, bp.cell, j, wall_reach2); },
                            [&](int l, int j, bool valid) {
-      const auto rij = P::pair_vector(me.pos, P::template load<D>(b.x, b.cell, j), g);
+      const auto rij = P::pair_vector(me.pos, P::template load<D>(bp.x, bp.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       Real vr = Real(0);
       for (int d = 0; d < D; ++d) vr += Real(me.v[d]) * rij[d];

@@ -33,6 +33,7 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
   const SchemeTerms<Real, D> k = kref;  // local copies: loop invariants to the vectoriser
   const K kern = kern_ref;
   const auto pos_i = P::template load<D>(f.x, f.cell, i);
+  const PositionArrays<P, D> fp(f), bp(b);  // locals: plain vector loads, not gathers (half_stencil.hpp)
   Vec<D, typename P::Vel> v_i;
   for (int d = 0; d < D; ++d) v_i[d] = f.v[d][i];
   const Real rho_i = f.rho[i], pr_i = pr[i], c_i = c[i], inv_rho_i = inv_rho[i];
@@ -54,9 +55,9 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
     for (int d = 0; d < D; ++d) acc_j[d] = out.acc[d].target(next_layer);
     Real* const rho_j_out = out.drho.target(next_layer);
     Real* const mu_j_out = out.mu.target(next_layer);
-    for_row_chunks_near<W>(jb, je, f.n, [&](int, int j) GRIDSPH_LANE_INLINE { return near(f.x, f.cell, j, fluid_reach2); },
+    for_row_chunks_near<W>(jb, je, f.n, [&](int, int j) GRIDSPH_LANE_INLINE { return near(fp.x, fp.cell, j, fluid_reach2); },
                            [&](int l, int j, bool valid) GRIDSPH_LANE_INLINE {
-      const auto rij = P::pair_vector(pos_i, P::template load<D>(f.x, f.cell, j), g);
+      const auto rij = P::pair_vector(pos_i, P::template load<D>(fp.x, fp.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       Real vij[D];
       Real vr = Real(0), x = Real(0);
@@ -87,9 +88,9 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
   for (int r = 0; r < rows.rest.count; ++r) fluid(rows.rest.begin[r], rows.rest.end[r], rows.rest.next_layer[r]);
   for (int r = 0; r < rows.wall.count; ++r)
     for_row_chunks_near<W>(rows.wall.begin[r], rows.wall.end[r], b.n,
-                           [&](int, int j) GRIDSPH_LANE_INLINE { return near(b.x, b.cell, j, wall_reach2); },
+                           [&](int, int j) GRIDSPH_LANE_INLINE { return near(bp.x, bp.cell, j, wall_reach2); },
                            [&](int l, int j, bool valid) GRIDSPH_LANE_INLINE {
-      const auto rij = P::pair_vector(pos_i, P::template load<D>(b.x, b.cell, j), g);
+      const auto rij = P::pair_vector(pos_i, P::template load<D>(bp.x, bp.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       Real vij[D];  // the gather's own wall term (core/physics/scheme_gather.hpp), so the same bits
       const auto t = scheme_wall_neighbour<P, D>(k, kern, b, j, v_i, rij, r2, rho_i, pr_i, c_i, vij);
@@ -120,6 +121,7 @@ inline void gradient_half(int i, const CellRows<D>& rows, const FluidView<P, D>&
   constexpr int NM = kSymmetricEntries<D>;
   const K kern = kern_ref;
   const auto pos_i = P::template load<D>(f.x, f.cell, i);
+  const PositionArrays<P, D> fp(f);  // locals: plain vector loads, not gathers (half_stencil.hpp)
   const Real rho_i = f.rho[i], vol_i = mass * inv_rho[i];
   const Real far = Real(4) * kern.support2;
   Real mine_m[NM][W] = {};
@@ -131,10 +133,10 @@ inline void gradient_half(int i, const CellRows<D>& rows, const FluidView<P, D>&
     for (int e = 0; e < NM; ++e) m_j[e] = out.m[e].target(next_layer);
     for (int d = 0; d < D; ++d) g_j[d] = out.g[d].target(next_layer);
     for_row_chunks_near<W>(jb, je, f.n, [&](int, int j) GRIDSPH_LANE_INLINE {
-      const auto rij = P::pair_vector(pos_i, P::template load<D>(f.x, f.cell, j), g);
+      const auto rij = P::pair_vector(pos_i, P::template load<D>(fp.x, fp.cell, j), g);
       return dot(rij, rij) < reach2;
     }, [&](int l, int j, bool valid) GRIDSPH_LANE_INLINE {
-      const auto rij = P::pair_vector(pos_i, P::template load<D>(f.x, f.cell, j), g);
+      const auto rij = P::pair_vector(pos_i, P::template load<D>(fp.x, fp.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       Vec<D, Real> rv;
       for (int d = 0; d < D; ++d) rv[d] = Real(rij[d]);
