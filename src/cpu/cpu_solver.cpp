@@ -382,6 +382,21 @@ class CpuSolver final : public SolverBase<P, D> {
     });
   }
 
+  // The wall particles' p / rho^2 and sound speed for the sweep, as scheme_wall_neighbour
+  // computes them per pair (the same bits): dynamic walls' from their density and pressure of
+  // this step; zeros for repulsive walls, whose pairs do not read them.
+  void wall_terms(const BoundaryView<P, D>& b) {
+    const size_t n = size_t(b.n);
+    wall_pr_.assign(n, Real(0));
+    wall_c_.assign(n, Real(0));
+    if (!dynamic_walls()) return;
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int j = 0; j < b.n; ++j) {
+      wall_pr_[size_t(j)] = pressure_term(b.rho[j], b.p[j]);
+      wall_c_[size_t(j)] = st_.eos.sound_speed(b.rho[j]);
+    }
+  }
+
   // One pair sweep (scheme_half.hpp) into a, drho/dt and max |mu|, then gravity and the
   // time-step bound per particle.
   ForceSummary scheme_forces() {
@@ -400,11 +415,12 @@ class CpuSolver final : public SolverBase<P, D> {
       for (int d = 0; d < D; ++d) G.d[d] = grad_[d].data();
     }
     if (dynamic_walls()) wall_pass();
+    wall_terms(b);
     with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
       auto sums = [&](int t) {
         cpu::for_share_layers<D>(g_, fstart_.data(), ws, part_, t, [&](int i, const auto& rows) {
           cpu::scheme_half<P, decltype(kern), D>(i, rows, f, pr_.data(), c_.data(), inv_rho_.data(), sums_out, b,
-                                                 g_, kern, st_, G);
+                                                 g_, kern, st_, G, wall_pr_.data(), wall_c_.data());
         });
       };
       auto finish = [&](int t) {
@@ -721,6 +737,7 @@ class CpuSolver final : public SolverBase<P, D> {
   std::vector<Real> grad_[D];           // Antuono's renormalised density gradient, per axis
   std::vector<Real> gsum_[kSymmetricEntries<D> + D], gsum_prev_[kSymmetricEntries<D> + D];  // its M, g
   std::vector<Real> inv_rho_;           // 1 / rho of each fluid particle, this step
+  std::vector<Real> wall_pr_, wall_c_;  // p / rho^2 and sound speed of each wall particle, this step
   std::vector<Real> wall_drho_;         // dynamic walls: drho/dt of each wall particle
   std::vector<Real> wall_rho_n_;        // dynamic walls: the density at a symplectic step's start
   bool walls_ready_ = false;            // dynamic walls: their first density has been set

@@ -5,6 +5,8 @@
 // fluid-fluid pair once, its share added to both particles into the own / from-previous-layer
 // accumulators, so the sums are bit-identical for any thread count). K is the kernel type: a
 // template argument, so that the lanes' arithmetic is straight-line code.
+#include <type_traits>
+
 #include "core/physics/density_gradient.hpp"
 #include "core/physics/scheme_gather.hpp"
 #include "core/physics/scheme_terms.hpp"
@@ -20,14 +22,19 @@ struct SchemeSums {
   Split<Real> mu;
 };
 
-// What the sweep reads per fluid particle besides the view: p / rho^2, the sound speed and 1 / rho.
+// What the sweep reads per fluid particle besides the view: p / rho^2, the sound speed and 1 / rho;
+// per wall particle (b.n of each; zeros for repulsive walls): p / rho^2 and the sound speed.
+// With the loads below from local pointers and no powf left in the wall loop, the chunk loops
+// vectorise once everything is inlined (scheme_half below); they were all scalar before
+// (docs/performance.md, "Grid against double per CPU").
 template <class P, class K, int D>
-inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f, const typename P::Real* pr,
-                        const typename P::Real* c, const typename P::Real* inv_rho,
+static inline void scheme_half_body(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
+                        const typename P::Real* pr, const typename P::Real* c, const typename P::Real* inv_rho,
                         const SchemeSums<typename P::Real, D>& out,
                         const BoundaryView<P, D>& b, const GridFrame<D>& g, const K& kern_ref,
                         const SchemeTerms<typename P::Real, D>& kref,
-                        const GradientArrays<typename P::Real, D>& G) {
+                        const GradientArrays<typename P::Real, D>& G, const typename P::Real* wall_pr,
+                        const typename P::Real* wall_c) {
   using Real = typename P::Real;
   constexpr int W = P::cpu_lanes;
   const SchemeTerms<Real, D> k = kref;  // local copies: loop invariants to the vectoriser
@@ -38,9 +45,11 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
   for (int d = 0; d < D; ++d) v_i[d] = f.v[d][i];
   const Real rho_i = f.rho[i], pr_i = pr[i], c_i = c[i], inv_rho_i = inv_rho[i];
   const bool antuono = G.d[0] != nullptr;
+  const Real* Gd[D];  // locals, as the positions: read from G in the lanes, a masked pointer load
+  for (int d = 0; d < D; ++d) Gd[d] = G.d[d];
   Real G_i[D] = {};
   if (antuono)
-    for (int d = 0; d < D; ++d) G_i[d] = G.d[d][i];
+    for (int d = 0; d < D; ++d) G_i[d] = Gd[d][i];
   const Real far = Real(4) * kern.support2;
   Real mine[D][W] = {};
   Real mine_rho[W] = {};
@@ -68,7 +77,7 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
       }
       Real gdot = Real(0);
       if (antuono) {
-        for (int d = 0; d < D; ++d) gdot += (G_i[d] + G.d[d][j]) * rij[d];
+        for (int d = 0; d < D; ++d) gdot += (G_i[d] + Gd[d][j]) * rij[d];
         gdot *= Real(0.5);
       }
       const Real F = kern.grad_factor(r2);
@@ -93,7 +102,8 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
       const auto rij = P::pair_vector(pos_i, P::template load<D>(bp.x, bp.cell, j), g);
       const Real r2 = valid ? dot(rij, rij) : far;
       Real vij[D];  // the gather's own wall term (core/physics/scheme_gather.hpp), so the same bits
-      const auto t = scheme_wall_neighbour<P, D>(k, kern, b, j, v_i, rij, r2, rho_i, pr_i, c_i, vij);
+      const auto t = scheme_wall_neighbour_with<P, D>(k, kern, b, j, v_i, rij, r2, rho_i, pr_i, c_i, vij,
+                                                      wall_pr[j], wall_c[j]);
       for (int d = 0; d < D; ++d) mine[d][l] += t.s * rij[d] + t.lam * vij[d];
       mine_rho[l] += t.drho;
       mine_mu[l] = gmax(mine_mu[l], t.abs_mu);
@@ -101,6 +111,36 @@ inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f
   for (int d = 0; d < D; ++d) out.acc[d].own[i] += lane_sum<W>(mine[d]);
   out.drho.own[i] += lane_sum<W>(mine_rho);
   out.mu.own[i] = gmax(out.mu.own[i], lane_max<W>(mine_mu));
+}
+
+// The sweep, flattened (every call inlined, as the paper's passes: half_stencil.hpp) where Real
+// is float: single, grid and gridf. In double the flattened body's 8-lane chunks, two vectors a
+// value, spilled: it ran 0.145 against 0.24 M particle-steps/s scalar (dsph3d, modern, 1 thread),
+// so double keeps the plain call. static, as there: no out-of-line copy shared across files.
+template <class P, class K, int D>
+__attribute__((flatten)) static inline void scheme_half_flat(int i, const CellRows<D>& rows, const FluidView<P, D>& f,
+                                                             const typename P::Real* pr, const typename P::Real* c,
+                                                             const typename P::Real* inv_rho,
+                                                             const SchemeSums<typename P::Real, D>& out,
+                                                             const BoundaryView<P, D>& b, const GridFrame<D>& g,
+                                                             const K& kern, const SchemeTerms<typename P::Real, D>& k,
+                                                             const GradientArrays<typename P::Real, D>& G,
+                                                             const typename P::Real* wall_pr,
+                                                             const typename P::Real* wall_c) {
+  scheme_half_body<P, K, D>(i, rows, f, pr, c, inv_rho, out, b, g, kern, k, G, wall_pr, wall_c);
+}
+
+template <class P, class K, int D>
+static inline void scheme_half(int i, const CellRows<D>& rows, const FluidView<P, D>& f, const typename P::Real* pr,
+                               const typename P::Real* c, const typename P::Real* inv_rho,
+                               const SchemeSums<typename P::Real, D>& out, const BoundaryView<P, D>& b,
+                               const GridFrame<D>& g, const K& kern, const SchemeTerms<typename P::Real, D>& k,
+                               const GradientArrays<typename P::Real, D>& G, const typename P::Real* wall_pr,
+                               const typename P::Real* wall_c) {
+  if constexpr (std::is_same_v<typename P::Real, float>)
+    scheme_half_flat<P, K, D>(i, rows, f, pr, c, inv_rho, out, b, g, kern, k, G, wall_pr, wall_c);
+  else
+    scheme_half_body<P, K, D>(i, rows, f, pr, c, inv_rho, out, b, g, kern, k, G, wall_pr, wall_c);
 }
 
 // The accumulators of the density-gradient sweep (all zero on entry): M's entries and g.

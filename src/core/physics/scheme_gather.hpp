@@ -25,11 +25,14 @@ struct SchemeForce {
 // r_ij, r2: the pair's terms (its acceleration on i is s r_ij + lam v_ij), and v_ij. What
 // scheme_force_of adds per wall neighbour, and what the wall-force measure turns round
 // (core/wall_force_sums.hpp).
+// pr_j, c_j: the wall particle's p / rho^2 and sound speed (used by dynamic walls only), as
+// scheme_wall_neighbour computes them; the CPU's sweep takes them from arrays filled once per
+// step, so that no powf (the sound speed) is left in its lanes.
 template <class P, int D, class K, class VelVec>
-GRIDSPH_HD_INLINE SchemePair<typename P::Real> scheme_wall_neighbour(
+GRIDSPH_HD_INLINE SchemePair<typename P::Real> scheme_wall_neighbour_with(
     const SchemeTerms<typename P::Real, D>& k, const K& kern, const BoundaryView<P, D>& b, int j, const VelVec& v_i,
     const Vec<D, typename P::Real>& rij, typename P::Real r2, typename P::Real rho_i, typename P::Real pr_i,
-    typename P::Real c_i, typename P::Real (&vij)[D]) {
+    typename P::Real c_i, typename P::Real (&vij)[D], typename P::Real pr_j, typename P::Real c_j) {
   using Real = typename P::Real;
   Real vr = Real(0), gr = Real(0);
   for (int d = 0; d < D; ++d) {
@@ -38,11 +41,20 @@ GRIDSPH_HD_INLINE SchemePair<typename P::Real> scheme_wall_neighbour(
     gr += k.gravity[d] * rij[d];
   }
   const Real F = kern.grad_factor(r2);
+  return k.wall_state != Real(0) ? scheme_dbc_pair<Real, D>(k, F, r2, vr, rho_i, pr_i, c_i, b.rho[j], pr_j, c_j)
+                                 : scheme_wall_pair<Real, D>(k, F, r2, vr, gr, rho_i, pr_i, c_i);
+}
+
+template <class P, int D, class K, class VelVec>
+GRIDSPH_HD_INLINE SchemePair<typename P::Real> scheme_wall_neighbour(
+    const SchemeTerms<typename P::Real, D>& k, const K& kern, const BoundaryView<P, D>& b, int j, const VelVec& v_i,
+    const Vec<D, typename P::Real>& rij, typename P::Real r2, typename P::Real rho_i, typename P::Real pr_i,
+    typename P::Real c_i, typename P::Real (&vij)[D]) {
+  using Real = typename P::Real;
+  if (k.wall_state == Real(0)) return scheme_wall_neighbour_with<P, D>(k, kern, b, j, v_i, rij, r2, rho_i, pr_i, c_i, vij, Real(0), Real(0));
   const Real rho_j = b.rho[j];
-  return k.wall_state != Real(0)
-             ? scheme_dbc_pair<Real, D>(k, F, r2, vr, rho_i, pr_i, c_i, rho_j, pressure_term(rho_j, b.p[j]),
-                                        k.eos.sound_speed(rho_j))
-             : scheme_wall_pair<Real, D>(k, F, r2, vr, gr, rho_i, pr_i, c_i);
+  return scheme_wall_neighbour_with<P, D>(k, kern, b, j, v_i, rij, r2, rho_i, pr_i, c_i, vij,
+                                          pressure_term(rho_j, b.p[j]), k.eos.sound_speed(rho_j));
 }
 
 // Momentum, viscosity, continuity and diffusion of particle i over every neighbour, then gravity

@@ -119,16 +119,19 @@ GRIDSPH_HD_INLINE SchemePair<T> scheme_fluid_pair(const SchemeTerms<T, D>& k, T 
   const T mu = k.visc.mu(vr, r2);
   const T pi_ij = k.visc.pi(vr, mu, T(0.5) * (c_i + c_j), T(0.5) * (rho_i + rho_j));
   o.s = -k.mass * (pr_i + pr_j + pi_ij) * F;
-  const bool laminar = k.laminar != T(0), diffusion = k.ddt != T(0);
-  const T fr = laminar || diffusion ? F * r2 / (r2 + k.eta2) : T(0);
-  o.lam = laminar ? k.laminar * fr / (rho_i + rho_j) : T(0);
+  // The switched terms are products with their coefficient (0 when off), not selects on it: GCC
+  // 12 does not vectorise a select whose condition is a run-time constant, and with it the CPU's
+  // whole sweep ran scalar. Off, a term is +-0 instead of +0, which leaves every sum it is added
+  // to unchanged (x + -0 = x, and the accumulators start at +0), so the results are the same bits.
+  const T fr = F * r2 / (r2 + k.eta2);
+  o.lam = k.laminar * fr / (rho_i + rho_j);
   o.drho = k.mass * F * vr;
   const T base = k.ddt * fr;
   const T d_ij = rho_i - rho_j;
-  const bool antuono = k.antuono != T(0);
-  const T h_ij = antuono ? -gdot : k.hydrostatic(x), h_ji = antuono ? gdot : k.hydrostatic(-x);
-  o.diff_i = diffusion ? base * (d_ij + h_ij) * inv_rho_j : T(0);
-  o.diff_j = diffusion ? base * (h_ji - d_ij) * inv_rho_i : T(0);
+  const T on = k.antuono, off = T(1) - k.antuono;
+  const T h_ij = on * -gdot + off * k.hydrostatic(x), h_ji = on * gdot + off * k.hydrostatic(-x);
+  o.diff_i = base * (d_ij + h_ij) * inv_rho_j;
+  o.diff_j = base * (h_ji - d_ij) * inv_rho_i;
   o.abs_mu = F != T(0) ? (mu < T(0) ? -mu : mu) : T(0);
   return o;
 }
