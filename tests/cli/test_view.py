@@ -25,8 +25,10 @@ import filecmp
 import json
 import math
 import os
+import select
 import shutil
 import socket
+import struct
 import subprocess
 import sys
 import tempfile
@@ -58,61 +60,72 @@ def viridis_table():
 VIRIDIS = viridis_table()
 
 
-def accepts(path):
-    """Whether a server listens on the Unix socket at path."""
-    if not os.path.exists(path):
-        return False
-    with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as c:
-        try:
+def x_setup_succeeds(path):
+    """Whether the X server at the Unix socket path completes a connection setup: a server that only
+    accepts (its socket bound, still initialising) is not ready for a client such as GLFW."""
+    try:
+        with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as c:
+            c.settimeout(10)
             c.connect(path)
-            return True
-        except OSError:
-            return False
+            # the X11 setup request: little-endian, protocol 11.0, no authorisation
+            c.sendall(struct.pack("<cxHHHHxx", b"l", 11, 0, 0, 0))
+            return c.recv(1) == b"\x01"  # 1: success, 0: failed, 2: authenticate
+    except OSError:
+        return False
 
 
 @contextlib.contextmanager
 def xvfb():
-    """A private X server; yields the environment to run gridsph under it."""
+    """A private X server; yields the environment to run gridsph under it.
+
+    Xvfb picks a free display number itself and writes it to a pipe once it is ready to connect
+    (-displayfd): no race with another server for a number. -noreset: without it the server resets
+    when its last client leaves (the readiness check below is one), and a client connecting during
+    the reset finds no display (seen once on a loaded CI machine)."""
     exe = shutil.which("Xvfb")
     assert exe, "Xvfb not found: install xvfb (scripts/install_deps.sh)"
-    for n in range(90, 190):
-        if os.path.exists(f"/tmp/.X11-unix/X{n}") or os.path.exists(f"/tmp/.X{n}-lock"):
-            continue
-        p = subprocess.Popen([exe, f":{n}", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        # 120 s: on a loaded CI machine the server can take long to start, and a program started
-        # before its socket exists finds no display and exits
+    r, w = os.pipe()
+    p = subprocess.Popen([exe, "-displayfd", str(w), "-noreset", "-screen", "0", "1280x1024x24",
+                          "-nolisten", "tcp"], pass_fds=(w,),
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(w)
+    try:
+        # 120 s: on a loaded CI machine the server can take long to start
         deadline = time.time() + 120
-        while time.time() < deadline and p.poll() is None and not os.path.exists(f"/tmp/.X11-unix/X{n}"):
+        number = b""
+        while not number.endswith(b"\n") and time.time() < deadline:
+            ready, _, _ = select.select([r], [], [], max(0.0, deadline - time.time()))
+            chunk = os.read(r, 16) if ready else b""
+            if not chunk:
+                break
+            number += chunk
+        assert number.strip().isdigit(), f"Xvfb gave no display number within 120 s (exit {p.poll()})"
+        n = int(number)
+        while time.time() < deadline and p.poll() is None and not x_setup_succeeds(f"/tmp/.X11-unix/X{n}"):
             time.sleep(0.05)
-        if p.poll() is not None:
-            continue  # lost a race for this number: try the next
-        # The socket file exists from bind(); a client that connects before the server listens is
-        # refused and GLFW reports no display (seen on a loaded CI machine): wait for a connection.
-        while time.time() < deadline and p.poll() is None and not accepts(f"/tmp/.X11-unix/X{n}"):
-            time.sleep(0.05)
-        if p.poll() is not None:
-            continue
-        if not accepts(f"/tmp/.X11-unix/X{n}"):
+        assert p.poll() is None and x_setup_succeeds(f"/tmp/.X11-unix/X{n}"), \
+            f"Xvfb :{n} did not complete an X connection setup within 120 s (exit {p.poll()})"
+        yield dict(os.environ, DISPLAY=f":{n}", LIBGL_ALWAYS_SOFTWARE="1")
+    finally:
+        os.close(r)
+        p.terminate()
+        try:
+            p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
             p.kill()
             p.wait()
-            raise AssertionError(f"Xvfb :{n} did not accept a connection within 120 s")
-        try:
-            env = dict(os.environ, DISPLAY=f":{n}", LIBGL_ALWAYS_SOFTWARE="1")
-            yield env
-        finally:
-            p.terminate()
-            try:
-                p.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
-        return
-    raise AssertionError("no free X display number in :90..:189")
 
 
 def run(args, env=None, timeout=300):
-    return subprocess.run([BIN] + args, capture_output=True, text=True, env=env, timeout=timeout)
+    r = subprocess.run([BIN] + args, capture_output=True, text=True, env=env, timeout=timeout)
+    # An X server that set up a connection a moment ago still failing GLFW is the machine, not
+    # gridsph (it exits 2 before writing anything): two more tries, a second apart.
+    for _ in range(2):
+        if not (env and env.get("DISPLAY") and r.returncode == 2 and "cannot open the display" in r.stderr):
+            break
+        time.sleep(1)
+        r = subprocess.run([BIN] + args, capture_output=True, text=True, env=env, timeout=timeout)
+    return r
 
 
 def read_png(path):
