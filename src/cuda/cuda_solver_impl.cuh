@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "case/input_error.hpp"
 #include "cuda/cuda_factories.hpp"
 #include "cuda/cuda_kernels.cuh"
 #include "cuda/device_buffer.cuh"
@@ -125,6 +126,17 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     if (verlet()) copy_to_old();  // the previous step's values start as the initial ones
     if (leapfrog_continuity() && hp_.nf() > 0)  // no drho/dt before the first step
       GRIDSPH_CUDA_CHECK(cudaMemsetAsync(rho_n_.data(), 0, hp_.nf() * sizeof(Real), stream));
+  }
+
+  // A decomposed run: dynamic walls need their state exchanged (HaloStore::pack_walls), which
+  // this backend does not do yet. Every process refuses alike, before the first step.
+  void attach_exchange(ParticleExchange* e) override {
+    if (e && dynamic_walls())
+      throw InputError("[scheme]", 0, "scheme.walls", phys_.walls == WallKind::dbc ? "\"dbc\"" : "\"mdbc\"",
+                       "dynamic walls on several processes run on the CPU backend only for now (the CUDA "
+                       "backend does not send a wall's state to the processes next to it); run with -b cpu, "
+                       "on one process, or with scheme.walls = \"repulsive\"");
+    Base::attach_exchange(e);
   }
 
   ~CudaSolver() override {

@@ -12,10 +12,8 @@ namespace gridsph {
 
 namespace {
 
-constexpr int kMinWidth = 2;  // cells per block and axis at least
-
-// Planes splitting cells 0 .. n-1 into `parts` slabs of about equal weight, each >= kMinWidth.
-std::vector<int> balanced_planes(const std::vector<double>& w, int n, int parts) {
+// Planes splitting cells 0 .. n-1 into `parts` slabs of about equal weight, each >= min_width.
+std::vector<int> balanced_planes(const std::vector<double>& w, int n, int parts, int min_width) {
   std::vector<int> cuts(size_t(parts) + 1, 0);
   cuts[size_t(parts)] = n;
   if (parts == 1) return cuts;
@@ -26,8 +24,8 @@ std::vector<int> balanced_planes(const std::vector<double>& w, int n, int parts)
     int c = total > 0 ? int(std::lower_bound(cum.begin(), cum.end(), total * k / parts) - cum.begin())
                       : int(std::llround(double(n) * k / parts));
     // room for the slabs before and after this plane
-    c = std::max(c, cuts[size_t(k) - 1] + kMinWidth);
-    c = std::min(c, n - (parts - k) * kMinWidth);
+    c = std::max(c, cuts[size_t(k) - 1] + min_width);
+    c = std::min(c, n - (parts - k) * min_width);
     cuts[size_t(k)] = c;
   }
   return cuts;
@@ -56,8 +54,8 @@ void Decomposition::owned(int rank, int lo[3], int hi[3]) const {
 void Decomposition::held(int rank, int lo[3], int hi[3]) const {
   owned(rank, lo, hi);
   for (int a = 0; a < dim; ++a) {
-    lo[a] = period[a] ? lo[a] - 1 : std::max(0, lo[a] - 1);
-    hi[a] = period[a] ? hi[a] + 1 : std::min(ncell[a] - 1, hi[a] + 1);
+    lo[a] = period[a] ? lo[a] - halo[a] : std::max(0, lo[a] - halo[a]);
+    hi[a] = period[a] ? hi[a] + halo[a] : std::min(ncell[a] - 1, hi[a] + halo[a]);
   }
 }
 
@@ -89,12 +87,21 @@ std::string Decomposition::describe() const {
     s += fmt::format(", {} cut at cells", "xyz"[a]);
     for (size_t k = 1; k + 1 < cuts[a].size(); ++k) s += fmt::format(" {}", cuts[a][k]);
   }
+  bool wide = false;
+  for (int a = 0; a < dim; ++a) wide = wide || halo[a] > 1;
+  if (wide) {  // a scheme that reads beyond one cell (mdbc)
+    s += fmt::format(", halo {}", halo[0]);
+    for (int a = 1; a < dim; ++a) s += fmt::format(" x {}", halo[a]);
+    s += " cells";
+  }
   return s;
 }
 
-Decomposition decompose(int dim, const int ncell[3], const std::vector<double> slabs[3], int ranks) {
+Decomposition decompose(int dim, const int ncell[3], const std::vector<double> slabs[3], int ranks,
+                        const int* halo) {
   if (ranks < 1) throw std::invalid_argument("the number of processes must be at least 1");
   Decomposition best;
+  for (int a = 0; a < 3; ++a) best.halo[a] = halo && a < dim ? std::max(1, halo[a]) : 1;
   double best_cost = std::numeric_limits<double>::infinity();
   int best_long = -1;
   int longest = 0;
@@ -110,7 +117,7 @@ Decomposition decompose(int dim, const int ncell[3], const std::vector<double> s
       bool ok = true;
       for (int a = 0; a < 3; ++a) {
         if (a >= dim && d[a] != 1) ok = false;
-        if (a < dim && d[a] * kMinWidth > ncell[a] && d[a] > 1) ok = false;
+        if (a < dim && d[a] * best.min_width(a) > ncell[a] && d[a] > 1) ok = false;
       }
       if (!ok) continue;
       double cost = 0;  // cut area in cells
@@ -128,15 +135,19 @@ Decomposition decompose(int dim, const int ncell[3], const std::vector<double> s
       }
     }
   }
-  if (!std::isfinite(best_cost))
+  if (!std::isfinite(best_cost)) {
+    std::string widths = fmt::format("{}", best.min_width(0));
+    bool same = true;
+    for (int a = 1; a < dim; ++a) same = same && best.min_width(a) == best.min_width(0);
+    for (int a = 1; a < dim && !same; ++a) widths += fmt::format(" x {}", best.min_width(a));
     throw std::invalid_argument(fmt::format("{} processes cannot split this grid of {} x {} x {} search cells into "
                                             "blocks at least {} cells wide",
-                                            ranks, ncell[0], dim > 1 ? ncell[1] : 1, dim > 2 ? ncell[2] : 1,
-                                            kMinWidth));
+                                            ranks, ncell[0], dim > 1 ? ncell[1] : 1, dim > 2 ? ncell[2] : 1, widths));
+  }
   best.dim = dim;
   best.ranks = ranks;
   for (int a = 0; a < 3; ++a) best.ncell[a] = a < dim ? ncell[a] : 1;
-  for (int a = 0; a < 3; ++a) best.cuts[a] = balanced_planes(slabs[a], best.ncell[a], best.dims[a]);
+  for (int a = 0; a < 3; ++a) best.cuts[a] = balanced_planes(slabs[a], best.ncell[a], best.dims[a], best.min_width(a));
   return best;
 }
 
@@ -144,15 +155,15 @@ Decomposition rebalance(const Decomposition& now, const std::vector<double> slab
   Decomposition next = now;
   for (int a = 0; a < now.dim; ++a) {
     if (now.dims[a] == 1) continue;
-    const auto target = balanced_planes(slabs[a], now.ncell[a], now.dims[a]);
+    const int w = now.min_width(a);
+    const auto target = balanced_planes(slabs[a], now.ncell[a], now.dims[a], w);
     for (size_t k = 1; k + 1 < target.size(); ++k) {
       const int from = now.cuts[a][k];
       next.cuts[a][k] = from + std::clamp(target[k] - from, -max_step, max_step);
     }
-    // keep every slab at least kMinWidth wide after the bounded moves
+    // keep every slab at least min_width wide after the bounded moves
     for (size_t k = 1; k + 1 < target.size(); ++k)
-      next.cuts[a][k] = std::clamp(next.cuts[a][k], next.cuts[a][k - 1] + kMinWidth,
-                                   now.ncell[a] - int(target.size() - 1 - k) * kMinWidth);
+      next.cuts[a][k] = std::clamp(next.cuts[a][k], next.cuts[a][k - 1] + w, now.ncell[a] - int(target.size() - 1 - k) * w);
   }
   return next;
 }

@@ -39,10 +39,23 @@ void particle_slabs(const SolverSetup& whole, const std::vector<double>& pos, in
     for (int a = 0; a < dim; ++a) slabs[a][size_t(cell_on(whole, pos[i * size_t(stride) + size_t(a)], a))] += 1;
 }
 
+int halo_cells(const SolverSetup& whole, int axis) {
+  // mDBC: a wall particle's owner gathers the fluid around its ghost node x_b + 2 n_b, whose cell
+  // lies up to ceil(2 |n_b,axis| / cell) cells from the wall's, and the gather reaches one more.
+  if (whole.physics.walls != WallKind::mdbc || whole.boundary_normal.empty()) return 1;
+  double reach = 0;
+  for (size_t i = 0; i < whole.n_boundary(); ++i)
+    reach = std::max(reach, 2 * std::abs(whole.boundary_normal[i * size_t(whole.dim) + size_t(axis)]));
+  return 1 + int(std::ceil(reach / whole.cell_size));
+}
+
 Decomposition initial_decomposition(const SolverSetup& whole, int ranks) {
   std::vector<double> slabs[3];
   particle_slabs(whole, whole.fluid_pos, whole.dim, slabs);
-  Decomposition dec = decompose(whole.dim, whole.ncell, slabs, ranks);
+  int halo[3] = {1, 1, 1};
+  if (ranks > 1)  // one process: no neighbour but itself across a periodic wrap, whose images are its own walls
+    for (int a = 0; a < whole.dim; ++a) halo[a] = halo_cells(whole, a);
+  Decomposition dec = decompose(whole.dim, whole.ncell, slabs, ranks, halo);
   for (int a = 0; a < whole.dim; ++a) dec.period[a] = whole.period[a];
   return dec;
 }

@@ -14,7 +14,12 @@ namespace gridsph {
 // (`stride` values per particle: the dimension for a setup's, 3 for a snapshot's).
 void particle_slabs(const SolverSetup& whole, const std::vector<double>& pos, int stride, std::vector<double> slabs[3]);
 
-// The decomposition a run of `ranks` processes starts with (planes from the fluid particles).
+// The halo a decomposed run needs on `axis`, in cells: 1, or more under mdbc walls (their ghost
+// nodes' reach along the axis, from the walls' normals).
+int halo_cells(const SolverSetup& whole, int axis);
+
+// The decomposition a run of `ranks` processes starts with (planes from the fluid particles, the
+// halo from halo_cells).
 Decomposition initial_decomposition(const SolverSetup& whole, int ranks);
 
 // Block `rank`'s part of the whole case: the fluid particles of its owned cells, the boundary

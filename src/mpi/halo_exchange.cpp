@@ -48,6 +48,7 @@ ExchangeBlock HaloExchange::block_of(const Decomposition& dec, int rank) {
     b.lower[a] = a < dec.dim ? dec.neighbour(rank, a, -1) : -1;
     b.upper[a] = a < dec.dim ? dec.neighbour(rank, a, +1) : -1;
     b.period[a] = a < dec.dim ? dec.period[a] : 0;
+    b.halo[a] = dec.halo[a];
   }
   return b;
 }

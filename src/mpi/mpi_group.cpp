@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "case/input_error.hpp"
 #include "mpi/decomposition_plan.hpp"
 
 namespace gridsph::mpi {
@@ -27,12 +26,6 @@ SolverSetup MpiGroup::share(const Decomposition& dec) const {
 }
 
 SolverSetup MpiGroup::local_setup(const SolverSetup& whole) {
-  // Every process refuses alike (the same setup), so all of them stop with exit 2.
-  if (comm_.size() > 1 && whole.physics.walls != WallKind::repulsive)
-    throw InputError("[scheme]", 0, "scheme.walls", whole.physics.walls == WallKind::dbc ? "\"dbc\"" : "\"mdbc\"",
-                     "dynamic walls run on one process only for now (a wall particle next to another process's "
-                     "cells needs its density from there, which the exchange does not send yet); run without "
-                     "mpirun, or with scheme.walls = \"repulsive\"");
   whole_ = whole;
   dec_ = initial_decomposition(whole, comm_.size());
   exchange_ = std::make_unique<HaloExchange>(comm_, dec_);

@@ -5,6 +5,7 @@
 // decides which layers go to which neighbour; the store selects, packs, removes and appends.
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 namespace gridsph {
@@ -59,6 +60,19 @@ class HaloStore {
     out.bytes.clear();
   }
   virtual void unpack_derived(const ParticleSelection&, const PackedParticles&) {}
+  // Dynamic walls (dbc, mdbc) carry a state each process computes for its copies of them: the
+  // wall particles whose cell on `axis` is `layer`, ordered by their cells and ids (so the same
+  // walls, held by two processes, come in the same order on both), their state packed with their
+  // ids, and the reverse, which checks the ids. A backend that does not exchange wall state
+  // refuses dynamic walls on several processes before a run starts.
+  virtual void select_walls(int, int, ParticleSelection&) const { no_wall_state(); }
+  virtual void pack_walls(const ParticleSelection&, PackedParticles&) const { no_wall_state(); }
+  virtual void unpack_walls(const ParticleSelection&, const PackedParticles&) { no_wall_state(); }
+
+ private:
+  [[noreturn]] static void no_wall_state() {
+    throw std::logic_error("halo exchange: this backend does not exchange the walls' state");
+  }
 };
 
 }  // namespace gridsph

@@ -31,42 +31,45 @@ void LayerExchange::exchange_particles(HaloStore& s) {
     s.append(from_lower, false, nullptr);
     s.append(from_upper, false, nullptr);
   }
-  // Ghosts, axis by axis: the layer next to each neighbour, ghosts of earlier axes included.
+  // Ghosts, axis by axis: the layers next to each neighbour, ghosts of earlier axes included; one
+  // message per layer (a block is at least halo cells wide, so the layers are its own).
   for (int a = 0; a < b_.dim; ++a) {
-    sent_lo_[a].index.clear();
-    sent_hi_[a].index.clear();
-    recv_lo_[a].index.clear();
-    recv_hi_[a].index.clear();
+    for (auto* sel : {&sent_lo_[a], &sent_hi_[a], &recv_lo_[a], &recv_hi_[a]}) sel->assign(size_t(b_.halo[a]), {});
     if (!has_neighbours(a)) continue;
-    PackedParticles down, up, from_lower, from_upper;
-    if (b_.lower[a] >= 0) s.pack_layer(a, b_.own_lo[a], kHalo, down, sent_lo_[a]);
-    if (b_.upper[a] >= 0) s.pack_layer(a, b_.own_hi[a], kHalo, up, sent_hi_[a]);
-    swap(a, 1, down, up, from_lower, from_upper);
-    across_wrap(s, a, from_lower, from_upper);
-    s.append(from_lower, true, &recv_lo_[a]);
-    s.append(from_upper, true, &recv_hi_[a]);
-    stats_.ghosts += (long long)(from_lower.count + from_upper.count);
+    for (int k = 0; k < b_.halo[a]; ++k) {
+      PackedParticles down, up, from_lower, from_upper;
+      if (b_.lower[a] >= 0) s.pack_layer(a, b_.own_lo[a] + k, kHalo, down, sent_lo_[a][size_t(k)]);
+      if (b_.upper[a] >= 0) s.pack_layer(a, b_.own_hi[a] - k, kHalo, up, sent_hi_[a][size_t(k)]);
+      swap(a, 1, down, up, from_lower, from_upper);
+      across_wrap(s, a, from_lower, from_upper);
+      s.append(from_lower, true, &recv_lo_[a][size_t(k)]);
+      s.append(from_upper, true, &recv_hi_[a][size_t(k)]);
+      stats_.ghosts += (long long)(from_lower.count + from_upper.count);
+    }
   }
   stats_.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 void LayerExchange::after_sort(HaloStore& s) {
   for (int a = 0; a < b_.dim; ++a)
-    for (ParticleSelection* sel : {&sent_lo_[a], &sent_hi_[a], &recv_lo_[a], &recv_hi_[a]}) s.remap(*sel);
+    for (auto* sels : {&sent_lo_[a], &sent_hi_[a], &recv_lo_[a], &recv_hi_[a]})
+      for (ParticleSelection& sel : *sels) s.remap(sel);
 }
 
 void LayerExchange::refresh_ghosts(HaloStore& s) {
   const auto t0 = Clock::now();
   for (int a = 0; a < b_.dim; ++a) {
     if (!has_neighbours(a)) continue;
-    PackedParticles down, up, from_lower, from_upper;
-    if (b_.lower[a] >= 0) s.pack(sent_lo_[a], kRefresh, down);
-    if (b_.upper[a] >= 0) s.pack(sent_hi_[a], kRefresh, up);
-    swap(a, 2, down, up, from_lower, from_upper);
-    if (from_lower.count != recv_lo_[a].index.size() || from_upper.count != recv_hi_[a].index.size())
-      throw std::runtime_error("halo exchange: a neighbour refreshed another number of ghosts than it sent");
-    s.unpack(recv_lo_[a], from_lower);
-    s.unpack(recv_hi_[a], from_upper);
+    for (size_t k = 0; k < sent_lo_[a].size(); ++k) {
+      PackedParticles down, up, from_lower, from_upper;
+      if (b_.lower[a] >= 0) s.pack(sent_lo_[a][k], kRefresh, down);
+      if (b_.upper[a] >= 0) s.pack(sent_hi_[a][k], kRefresh, up);
+      swap(a, 2, down, up, from_lower, from_upper);
+      if (from_lower.count != recv_lo_[a][k].index.size() || from_upper.count != recv_hi_[a][k].index.size())
+        throw std::runtime_error("halo exchange: a neighbour refreshed another number of ghosts than it sent");
+      s.unpack(recv_lo_[a][k], from_lower);
+      s.unpack(recv_hi_[a][k], from_upper);
+    }
   }
   s.ghosts_refreshed();
   stats_.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
@@ -76,14 +79,41 @@ void LayerExchange::refresh_derived(HaloStore& s) {
   const auto t0 = Clock::now();
   for (int a = 0; a < b_.dim; ++a) {
     if (!has_neighbours(a)) continue;
+    for (size_t k = 0; k < sent_lo_[a].size(); ++k) {
+      PackedParticles down, up, from_lower, from_upper;
+      if (b_.lower[a] >= 0) s.pack_derived(sent_lo_[a][k], down);
+      if (b_.upper[a] >= 0) s.pack_derived(sent_hi_[a][k], up);
+      swap(a, 3, down, up, from_lower, from_upper);
+      if (from_lower.count != recv_lo_[a][k].index.size() || from_upper.count != recv_hi_[a][k].index.size())
+        throw std::runtime_error("halo exchange: a neighbour sent derived values of another number of ghosts");
+      s.unpack_derived(recv_lo_[a][k], from_lower);
+      s.unpack_derived(recv_hi_[a][k], from_upper);
+    }
+  }
+  stats_.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void LayerExchange::refresh_walls(HaloStore& s) {
+  const auto t0 = Clock::now();
+  for (int a = 0; a < b_.dim; ++a) {
+    if (!has_neighbours(a)) continue;
+    // Walls are not exchanged, every block holds its held cells' own copies: the same walls on
+    // both sides of a cut, in the same order (HaloStore::select_walls), so only values travel.
     PackedParticles down, up, from_lower, from_upper;
-    if (b_.lower[a] >= 0) s.pack_derived(sent_lo_[a], down);
-    if (b_.upper[a] >= 0) s.pack_derived(sent_hi_[a], up);
-    swap(a, 3, down, up, from_lower, from_upper);
-    if (from_lower.count != recv_lo_[a].index.size() || from_upper.count != recv_hi_[a].index.size())
-      throw std::runtime_error("halo exchange: a neighbour sent derived values of another number of ghosts");
-    s.unpack_derived(recv_lo_[a], from_lower);
-    s.unpack_derived(recv_hi_[a], from_upper);
+    ParticleSelection sel, into_lo, into_hi;
+    if (b_.lower[a] >= 0) {
+      s.select_walls(a, b_.own_lo[a], sel);
+      s.pack_walls(sel, down);
+      s.select_walls(a, b_.own_lo[a] - 1, into_lo);
+    }
+    if (b_.upper[a] >= 0) {
+      s.select_walls(a, b_.own_hi[a], sel);
+      s.pack_walls(sel, up);
+      s.select_walls(a, b_.own_hi[a] + 1, into_hi);
+    }
+    swap(a, 4, down, up, from_lower, from_upper);
+    if (b_.lower[a] >= 0) s.unpack_walls(into_lo, from_lower);
+    if (b_.upper[a] >= 0) s.unpack_walls(into_hi, from_upper);
   }
   stats_.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
 }

@@ -33,6 +33,9 @@ class ParticleExchange {
   // Within the force pass: the ghosts' derived values (HaloStore::pack_derived), where the
   // scheme has any.
   virtual void refresh_derived(HaloStore& s) = 0;
+  // After the dynamic walls' pass (dbc, mdbc): the walls next to a neighbour take the state
+  // their owner computed (HaloStore::pack_walls).
+  virtual void refresh_walls(HaloStore& s) = 0;
   // The step's smallest time-step bound and non-finite count over all processes.
   virtual void reduce(ForceSummary& s) = 0;
 };

@@ -8,6 +8,7 @@
 // transfers between its own arrays and the host copy, and the bytes it holds beyond them.
 #include <cmath>
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <string_view>
 #include <type_traits>
@@ -140,12 +141,14 @@ class SolverBase : public Solver, public HaloStore {
 
   // A decomposed run moved this process's block: the new cells, the boundary particles in them.
   void regrid(const SolverSetup& local) final {
+    const auto kept = wall_densities();  // in the old frame
     g_ = make_frame<D>(local);
     ncells_ = int(g_.cell_count());
     own_ = owned_box(local);
     hp_.init_boundary(local, g_);
     hp_.sort_boundary(g_, bstart_, true);
     find_wall_images();
+    restore_wall_densities(kept);
     regridded();
   }
 
@@ -265,6 +268,37 @@ class SolverBase : public Solver, public HaloStore {
   // Pairs (image, original) of the boundary particles in a halo cell beyond the end of a periodic
   // axis and the owned particle they are the image of (the same id), in image order: dynamic walls
   // copy the original's state to them (copy_wall_state). Empty without a periodic axis.
+  // The walls' density by (global cell, id) (an image shares its original's id, never its
+  // cell). A regrid (a moved cut) rebuilds the walls from the case, but dbc integrates their
+  // density: a wall held before keeps it. One that comes in is a halo wall (a cut moves by at
+  // most the halo), whose state its owner sends at the next wall pass (LayerExchange::refresh_walls),
+  // before anything reads it; the walls the process owns now it held before, their state its own
+  // or its owner's.
+  using WallKey = std::array<int64_t, 4>;
+  std::vector<std::pair<WallKey, Real>> wall_densities() const {
+    const auto bv = hp_.boundary_view();
+    std::vector<std::pair<WallKey, Real>> out(size_t(bv.n));
+    for (int i = 0; i < bv.n; ++i) {
+      const auto c = P::cell_of(P::template load<D>(bv.x, bv.cell, i), g_);
+      WallKey k{0, 0, 0, int64_t(bv.id[i])};
+      for (int d = 0; d < D; ++d) k[size_t(d)] = c[d];
+      out[size_t(i)] = {k, bv.rho[i]};
+    }
+    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    return out;
+  }
+  void restore_wall_densities(const std::vector<std::pair<WallKey, Real>>& kept) {
+    const auto bv = hp_.boundary_view();
+    for (int i = 0; i < bv.n; ++i) {
+      const auto c = P::cell_of(P::template load<D>(bv.x, bv.cell, i), g_);
+      WallKey k{0, 0, 0, int64_t(bv.id[i])};
+      for (int d = 0; d < D; ++d) k[size_t(d)] = c[d];
+      const auto at = std::lower_bound(kept.begin(), kept.end(), k,
+                                       [](const auto& e, const WallKey& key) { return e.first < key; });
+      if (at != kept.end() && at->first == k) bv.rho[i] = at->second;
+    }
+  }
+
   void find_wall_images() {
     wall_images_.clear();
     if (!periodic()) return;

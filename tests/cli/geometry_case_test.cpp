@@ -97,6 +97,26 @@ TEST_F(GeometryCase, WallBallClipsTheFluidAndHasRadialNormals) {
   }
 }
 
+// A [[wall]] box standing in a fluid box (a shelf across a water column) clips it: no fluid
+// particle inside the box, where the fluid's lattice (offset by dx/2 from the wall's) would sit
+// between its particles; the fluid outside it is all kept (the column minus the shelf's rows).
+TEST_F(GeometryCase, WallBoxClipsTheFluidBoxItCrosses) {
+  const std::string column = "[[fluid]]\nmin = [-0.1, -0.1, -0.1]\nmax = [0.1, 0.1, 0.1]\n";
+  const SolverSetup plain = build_setup(read(case_text("", column)));
+  const SolverSetup s = build_setup(read(case_text("[[wall]]\nmin = [-0.05, -0.05, 0.0]\nmax = [0.05, 0.05, 0.02]\n",
+                                                   column)));
+  ASSERT_GT(s.n_boundary(), 0u);
+  const auto in_shelf = [](const double* p) {
+    return p[0] >= -0.05 && p[0] <= 0.05 && p[1] >= -0.05 && p[1] <= 0.05 && p[2] >= 0.0 && p[2] <= 0.02;
+  };
+  size_t beside = 0;  // the plain column's points outside the shelf (those dx/2 from its faces too)
+  for (size_t i = 0; i < plain.n_fluid(); ++i) beside += in_shelf(&plain.fluid_pos[3 * i]) ? 0 : 1;
+  for (size_t i = 0; i < s.n_fluid(); ++i)
+    EXPECT_FALSE(in_shelf(&s.fluid_pos[3 * i])) << s.fluid_pos[3 * i] << " " << s.fluid_pos[3 * i + 2];
+  EXPECT_LT(beside, plain.n_fluid());
+  EXPECT_EQ(s.n_fluid(), beside);
+}
+
 // A mesh wall overlapping a box tank's floor and another mesh wall: no two boundary particles
 // closer than dx/2 (none share a point), and the tank's own particles all kept.
 TEST_F(GeometryCase, OverlappingWallsShareNoPoint) {

@@ -20,7 +20,9 @@ thread each) against a plain run of the same case:
   reports its own status), and the resumed run ends where an uninterrupted one does;
 - the parallel frame (.pvtp) reads back with vtkXMLPPolyDataReader with all particles in it;
 - the CUDA backend's own code on 2 ranks (the emulated device): the GPU path's halo selection
-  and packing, against the CPU.
+  and packing, against the CPU;
+- dynamic walls (dbc, mdbc) next to the cuts, mdbc's wider halo included, bit-identical on 2
+  and 3 ranks.
 Environment (set by ctest): GRIDSPH_BIN, MPIEXEC, GRIDSPH_EMULATED_BIN (optional: the program
 linked with the emulated device). Prints 'N passed, M failed'.
 """
@@ -437,14 +439,55 @@ def test_a_grid_too_small_for_the_ranks_is_refused():
     assert not os.path.exists(os.path.join(TMP, "refused", "run.json"))
 
 
-def test_dynamic_walls_are_refused_under_mpirun():
-    # their density is not exchanged between processes yet: refused before anything runs
-    out = os.path.join(TMP, "dbc_refused")
-    r = mpirun(2, ["run", "--out", out, "--quiet", "--set", 'scheme.preset="modern"', "--set", 'scheme.walls="dbc"'])
-    assert r.returncode == 2 and "scheme.walls" in r.stderr and "one process" in r.stderr, (r.returncode,
-                                                                                          r.stderr[-2000:])
-    assert not os.path.exists(os.path.join(out, "run.json"))
+SHELF = """
+[[wall]]
+# a shelf across the column near the height where the cuts of 2 and 3 processes lie: mdbc's ghost
+# nodes of its top face reach across them (a wall owned below a cut gathers fluid 2 cells above it)
+min = [0.008, 0.051]
+max = [0.048, 0.0566]
+"""
 
+
+def test_dynamic_walls_agree_on_2_and_3_ranks():
+    """dbc and mdbc walls on several processes (LayerExchange::refresh_walls): a wall next to a cut
+    takes the state its owner computed; dbc's integrated density survives the moved cuts of load
+    balancing (the rebuilt walls keep it); mdbc's halo is wider (3 cells: its ghost nodes' fluid
+    lies up to 2 cells beyond a wall), which the shelf makes necessary: with the exchange's one
+    layer the 2-rank mdbc run left one process at the step after a cut moved next to the shelf.
+    Bit-identical on 2 and 3 ranks through cut moves and migrations; a dbc run on 2 ranks resumes
+    on 3; the CUDA backend, which does not send the walls' state, refuses with exit 2."""
+    case = os.path.join(TMP, "dam_break_shelf.toml")
+    with open(os.path.join(SRC, "cases", "dam_break_2d.toml")) as f:
+        text = f.read()
+    with open(case, "w") as f:
+        f.write(text + SHELF)
+    for walls in ("dbc", "mdbc"):
+        extra = [case, "-p", "grid", "--set", "scheme.preset=modern", "--set", f'scheme.walls="{walls}"']
+        ref = run_case(0, os.path.join(TMP, f"dw_s_{walls}"), extra + ["--max-steps", "2000"])
+        for ranks in (2, 3):
+            out = run_case(ranks, os.path.join(TMP, f"dw_p{ranks}_{walls}"), extra + ["--max-steps", "2000"])
+            same, rms = agreement(ref, out, DX2D)
+            info = json.load(open(os.path.join(out, "run.json")))["parallel"]
+            moved = migrated(out)
+            print(f"  {walls} walls on {ranks} ranks: bit-identical {same}, rms/dx {rms:.3g}, {moved:.0f} migrations, "
+                  f"{info['rebalances']} rebalances, {info['decomposition']}")
+            assert moved > 10 and info["rebalances"] > 0, "no particle changed process or no cut moved: proves nothing"
+            assert ("halo 3 x 3 cells" in info["decomposition"]) == (walls == "mdbc"), info["decomposition"]
+            assert same, f"{walls} walls on {ranks} ranks differ from one process: rms/dx {rms:.3g}"
+            check_gauges_agree(ref, out)
+    ref = os.path.join(TMP, "dw_s_dbc")
+    extra = [case, "-p", "grid", "--set", "scheme.preset=modern", "--set", 'scheme.walls="dbc"']
+    part = run_case(2, os.path.join(TMP, "dw_resume"), extra + ["--max-steps", "1000"])
+    r = mpirun(3, ["run", "--resume", part, "--quiet", "--threads", "1", "--max-steps", "1000"])
+    assert r.returncode == 130, r.stderr[-2000:]
+    same, rms = agreement(ref, part, DX2D)
+    assert same, f"dbc walls, 2 -> 3 ranks resumed: rms/dx {rms:.3g}"
+    if EMU and os.path.exists(EMU):
+        out = os.path.join(TMP, "dw_cuda_refused")
+        r = mpirun(2, ["run", "--out", out, "--quiet", "-b", "cuda", "--set", 'scheme.preset="modern"', "--set",
+                       'scheme.walls="dbc"'], EMU)
+        assert r.returncode == 2 and "scheme.walls" in r.stderr and "CPU backend" in r.stderr, (r.returncode,
+                                                                                              r.stderr[-2000:])
 
 
 MEASURES = """
