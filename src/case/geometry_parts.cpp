@@ -127,7 +127,7 @@ void check_fluid_meets_walls(const CaseConfig& c, const std::vector<geometry::Tr
 
 Vec3d geometry_lattice_origin(const CaseConfig& c) { return c.domain.min; }
 
-geometry::TriangleMesh load_part(const CaseConfig& c, const GeometrySpec& g) {
+geometry::TriangleMesh load_part(const CaseConfig& c, const GeometrySpec& g, size_t* degenerate_out) {
   geometry::TriangleMesh m;
   try {
     // A height map's solid reaches 2 layers + 1 dx below its lowest point: its base's own
@@ -149,6 +149,7 @@ geometry::TriangleMesh load_part(const CaseConfig& c, const GeometrySpec& g) {
   // Zero-area triangles are never crossed, so a few are harmless (check counts them); a mesh of
   // nothing else (collinear corners, a polyline exported as triangles) has no surface at all.
   const size_t degenerate = geometry::degenerate_triangles(m);
+  if (degenerate_out) *degenerate_out = degenerate;
   if (degenerate == m.size())
     throw PartError("file", fmt::format("{}: the mesh is degenerate: all {} triangle{} have zero area (collinear or "
                                         "repeated corners), so it has no surface to fill or wall",
@@ -182,8 +183,9 @@ GeometryParticles add_geometry_parts(const CaseConfig& c, std::vector<Vec3d>& fl
   for (size_t i = 0; i < c.geometry.size(); ++i) {
     const GeometrySpec& g = c.geometry[i];
     const auto t0 = std::chrono::steady_clock::now();
+    size_t degenerate = 0;
     try {
-      meshes.push_back(load_part(c, g));
+      meshes.push_back(load_part(c, g, &degenerate));
     } catch (const PartError& e) {
       throw InputError(c.source, 0, fmt::format("geometry[{}].{}", i, e.key), "", e.what());
     }
@@ -191,7 +193,7 @@ GeometryParticles add_geometry_parts(const CaseConfig& c, std::vector<Vec3d>& fl
     GeometryPartReport rep;
     rep.name = g.name, rep.role = g.role, rep.file = g.path;
     rep.triangles = m.size();
-    rep.degenerate_triangles = geometry::degenerate_triangles(m);
+    rep.degenerate_triangles = degenerate;
     rep.mesh_volume = geometry::enclosed_volume(m);
     if (g.role == "wall") {
       const int layers = g.layers > 0 ? g.layers : support_layers(c);

@@ -19,8 +19,9 @@ struct PartError : std::runtime_error {
 
 // The placed mesh of part g. Throws PartError: file missing, unreadable, empty or no mesh; the
 // surface not closed (the number of open edges and the first one's ends); every triangle of zero
-// area (degenerate); the placed mesh not inside the domain.
-geometry::TriangleMesh load_part(const CaseConfig& c, const GeometrySpec& g);
+// area (degenerate); the placed mesh not inside the domain. `degenerate`, when given, receives
+// the count of zero-area triangles (an O(triangles) pass: counted once).
+geometry::TriangleMesh load_part(const CaseConfig& c, const GeometrySpec& g, size_t* degenerate = nullptr);
 
 // The lattice every part is filled on: domain.min + (i + 0.5) dx on each axis.
 Vec3d geometry_lattice_origin(const CaseConfig& c);

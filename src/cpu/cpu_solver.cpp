@@ -391,9 +391,15 @@ class CpuSolver final : public SolverBase<P, D> {
   // this step; zeros for repulsive walls, whose pairs do not read them.
   void wall_terms(const BoundaryView<P, D>& b) {
     const size_t n = size_t(b.n);
-    wall_pr_.assign(n, Real(0));
-    wall_c_.assign(n, Real(0));
-    if (!dynamic_walls()) return;
+    if (!dynamic_walls()) {  // zeros, written when the walls' count changes (a regrid), not every step
+      if (wall_pr_.size() != n) {
+        wall_pr_.assign(n, Real(0));
+        wall_c_.assign(n, Real(0));
+      }
+      return;
+    }
+    wall_pr_.resize(n);
+    wall_c_.resize(n);
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (int j = 0; j < b.n; ++j) {
       wall_pr_[size_t(j)] = pressure_term(b.rho[j], b.p[j]);

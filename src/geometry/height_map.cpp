@@ -14,12 +14,18 @@ std::string lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
-}  // namespace
 
-HeightGrid read_esri_ascii(const std::string& path) {
+// Either format's file, open and not empty (MeshError otherwise).
+std::ifstream open_height_map(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw MeshError("cannot open the height map (missing or unreadable)");
   if (in.peek() == std::ifstream::traits_type::eof()) throw MeshError("the height map file is empty (0 bytes)");
+  return in;
+}
+}  // namespace
+
+HeightGrid read_esri_ascii(const std::string& path) {
+  std::ifstream in = open_height_map(path);
   HeightGrid g;
   double xll = NAN, yll = NAN, nodata = NAN;
   double cell = NAN;  // required
@@ -121,9 +127,7 @@ Axis uniform_axis(std::vector<double> v, const char* name) {
 }  // namespace
 
 HeightGrid read_xyz_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw MeshError("cannot open the height map (missing or unreadable)");
-  if (in.peek() == std::ifstream::traits_type::eof()) throw MeshError("the height map file is empty (0 bytes)");
+  std::ifstream in = open_height_map(path);
   struct Point {
     double x, y, z;
     int line;

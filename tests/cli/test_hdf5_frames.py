@@ -55,6 +55,21 @@ def by_id(frame):
     return {k: v[order] for k, v in frame.items()}
 
 
+def assert_same_frames(a_run, b_run, order=False):
+    """Every frame of two runs (paired in their series' order) holds the same arrays, value for value
+    (by id when `order`: a frame's particles come in its writer's order)."""
+    fa, fb = run_frames(a_run), run_frames(b_run)
+    assert [t for t, _ in fa] == [t for t, _ in fb], (fa, fb)
+    for (_, a), (_, b) in zip(fa, fb):
+        x, y = read_frame(a), read_frame(b)
+        if order:
+            x, y = by_id(x), by_id(y)
+        assert sorted(x) == sorted(y), (b, sorted(x), sorted(y))
+        for k in x:
+            assert x[k].dtype == y[k].dtype and x[k].shape == y[k].shape, (b, k, x[k].dtype, y[k].dtype)
+            assert (x[k] == y[k]).all(), f"{b}: {k} differs from {a}"
+
+
 def hdf5(extra):
     return ["--set", "output.format=hdf5"] + extra
 
@@ -62,15 +77,9 @@ def hdf5(extra):
 def test_every_field_equals_the_vtp_frame():
     vtp = run_ok(os.path.join(TMP, "vtp"), ["-p", "grid"])
     h5 = run_ok(os.path.join(TMP, "h5"), ["-p", "grid"] + hdf5([]))
-    fa, fb = run_frames(vtp), run_frames(h5)
-    assert [t for t, _ in fa] == [t for t, _ in fb] and len(fa) == 4, (fa, fb)
-    assert all(p.endswith(".hdf") for _, p in fb), fb
-    for (_, a), (_, b) in zip(fa, fb):
-        x, y = by_id(read_frame(a)), by_id(read_frame(b))
-        assert sorted(x) == sorted(y), (sorted(x), sorted(y))
-        for k in x:
-            assert x[k].dtype == y[k].dtype and x[k].shape == y[k].shape, (k, x[k].dtype, y[k].dtype)
-            assert (x[k] == y[k]).all(), f"{b}: {k} differs from the vtp frame"
+    fb = run_frames(h5)
+    assert len(fb) == 4 and all(p.endswith(".hdf") for _, p in fb), fb
+    assert_same_frames(vtp, h5, order=True)
 
 
 def grid_attributes(path):
@@ -113,9 +122,7 @@ def test_compression_keeps_the_values():
     packed = run_ok(os.path.join(TMP, "packed"), hdf5(["--set", "output.compression=6"]))
     for (_, a), (_, b) in zip(run_frames(plain), run_frames(packed)):
         assert os.path.getsize(b) < 0.8 * os.path.getsize(a), (os.path.getsize(a), os.path.getsize(b))
-        x, y = read_frame(a), read_frame(b)
-        for k in x:
-            assert (x[k] == y[k]).all(), k
+    assert_same_frames(plain, packed)
     with open(os.path.join(packed, "case.toml")) as f:
         text = f.read()
     assert 'format = "hdf5"' in text and "compression = 6" in text, text
@@ -133,9 +140,7 @@ def test_resumed_run_lists_each_frame_once():
     with open(os.path.join(out, "frames.hdf.series")) as f:
         b = json.load(f)
     assert a == b, (a, b)
-    for (_, x), (_, y) in zip(run_frames(ref), run_frames(out)):
-        fx, fy = read_frame(x), read_frame(y)
-        assert all((fx[k] == fy[k]).all() for k in fx), (x, y)
+    assert_same_frames(ref, out)
 
 
 def kill_while_writing(args, run_dir, timeout=60):
@@ -202,9 +207,7 @@ def test_killed_mid_write_leaves_every_earlier_frame_readable():
     with open(os.path.join(out, "frames.hdf.series")) as f:
         b = json.load(f)
     assert a == b, (a, b)
-    for (_, x), (_, y) in zip(run_frames(ref), run_frames(out)):
-        fx, fy = read_frame(x), read_frame(y)
-        assert all((fx[k] == fy[k]).all() for k in fx), (x, y)
+    assert_same_frames(ref, out)
 
 
 def test_convert_both_ways_keeps_every_value():
@@ -215,12 +218,8 @@ def test_convert_both_ways_keeps_every_value():
     back = os.path.join(TMP, "conv_back")
     r = run(["convert", vtp, "--to", "hdf5", "--out", back, "--compression", "3"])
     assert r.returncode == 0, r.stderr
-    for frames in (run_frames(h5), run_frames(back)):  # frames.pvd of h5/, frames.hdf.series of back/
-        assert [t for t, _ in frames] == [t for t, _ in run_frames(vtp)], frames
-        for (_, a), (_, b) in zip(run_frames(vtp), frames):
-            x, y = by_id(read_frame(a)), by_id(read_frame(b))
-            assert sorted(x) == sorted(y), (b, sorted(x), sorted(y))
-            assert all((x[k] == y[k]).all() for k in x), b
+    for converted in (h5, back):  # frames.pvd of h5/, frames.hdf.series of back/
+        assert_same_frames(vtp, converted, order=True)
     for args, words in [(["convert", vtp, "--to", "xml"], ["--to", "xml"]),
                         (["convert", TMP, "--to", "vtp"], ["case.toml"]),
                         (["convert", vtp, "--to", "hdf5", "--compression", "12"], ["--compression"])]:

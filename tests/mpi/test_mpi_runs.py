@@ -454,8 +454,9 @@ def test_dynamic_walls_agree_on_2_and_3_ranks():
     balancing (the rebuilt walls keep it); mdbc's halo is wider (3 cells: its ghost nodes' fluid
     lies up to 2 cells beyond a wall), which the shelf makes necessary: with the exchange's one
     layer the 2-rank mdbc run left one process at the step after a cut moved next to the shelf.
-    Bit-identical on 2 and 3 ranks through cut moves and migrations; a dbc run on 2 ranks resumes
-    on 3; the CUDA backend, which does not send the walls' state, refuses with exit 2."""
+    Bit-identical on 2 and 3 ranks through cut moves and migrations, the measures (wall forces)
+    too; a dbc run on 2 ranks resumes on 3; the CUDA backend, which does not send the walls'
+    state, refuses with exit 2."""
     case = os.path.join(TMP, "dam_break_shelf.toml")
     with open(os.path.join(SRC, "cases", "dam_break_2d.toml")) as f:
         text = f.read()
@@ -482,6 +483,20 @@ def test_dynamic_walls_agree_on_2_and_3_ranks():
     assert r.returncode == 130, r.stderr[-2000:]
     same, rms = agreement(ref, part, DX2D)
     assert same, f"dbc walls, 2 -> 3 ranks resumed: rms/dx {rms:.3g}"
+    # The measures with dynamic walls: a wall part's force is its pairs with the fluid, whose
+    # pressure is the walls' own now (their owners'): every file bit-identical on 3 ranks.
+    case = os.path.join(TMP, "dam_break_measures_mdbc.toml")
+    with open(os.path.join(SRC, "cases", "dam_break_2d.toml")) as f:
+        text = f.read()
+    with open(case, "w") as f:
+        f.write(text + MEASURES)
+    extra = [case, "-p", "grid", "--set", "scheme.preset=modern", "--set", 'scheme.walls="mdbc"', "--max-steps", "2500"]
+    one = run_case(0, os.path.join(TMP, "dw_meas_1"), extra)
+    three = run_case(3, os.path.join(TMP, "dw_meas_3"), extra)
+    names = sorted(os.listdir(os.path.join(one, "measure")))
+    assert "far_wall.csv" in names and "floor.csv" in names, names
+    for n in names:
+        assert filecmp.cmp(os.path.join(one, "measure", n), os.path.join(three, "measure", n), shallow=False), n
     if EMU and os.path.exists(EMU):
         out = os.path.join(TMP, "dw_cuda_refused")
         r = mpirun(2, ["run", "--out", out, "--quiet", "-b", "cuda", "--set", 'scheme.preset="modern"', "--set",

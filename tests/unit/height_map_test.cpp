@@ -54,16 +54,22 @@ TEST(HeightMap, SolidIsClosedWithTheRightVolume) {
   std::filesystem::remove(p);
 }
 
+// `reader` on a file `name` holding `text` throws a MeshError whose message holds `part`.
+void expect_mesh_error(HeightGrid (*reader)(const std::string&), const std::string& name, const std::string& text,
+                       const std::string& part) {
+  const auto p = write(name, text);
+  try {
+    reader(p.string());
+    ADD_FAILURE() << name;
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(p);
+}
+
 TEST(HeightMap, BadGridsAreMeshErrors) {
-  auto expect = [](const std::string& name, const std::string& text, const std::string& part) {
-    const auto p = write(name, text);
-    try {
-      read_esri_ascii(p.string());
-      ADD_FAILURE() << name;
-    } catch (const MeshError& e) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    }
-    std::filesystem::remove(p);
+  const auto expect = [](const std::string& name, const std::string& text, const std::string& part) {
+    expect_mesh_error(read_esri_ascii, name, text, part);
   };
   expect("empty.asc", "", "empty");
   expect("short.asc", "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n", "holds 3 heights");
@@ -114,15 +120,8 @@ TEST(HeightMap, CsvWithoutHeaderAndUnequalSpacings) {
 }
 
 TEST(HeightMap, BadCsvGridsAreMeshErrors) {
-  auto expect = [](const std::string& name, const std::string& text, const std::string& part) {
-    const auto p = write(name, text);
-    try {
-      read_xyz_csv(p.string());
-      ADD_FAILURE() << name;
-    } catch (const MeshError& e) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    }
-    std::filesystem::remove(p);
+  const auto expect = [](const std::string& name, const std::string& text, const std::string& part) {
+    expect_mesh_error(read_xyz_csv, name, text, part);
   };
   expect("empty.csv", "", "empty");
   expect("comments.csv", "# nothing\n\n", "holds no point");
