@@ -14,8 +14,8 @@ def final_state(sim):
     return sim.time, sim.steps, p["position"], p["velocity"], sim.gauges()
 
 
-def uninterrupted():
-    sim = gridsph.Simulation(tiny_case(), precision="grid")
+def uninterrupted(t_end=0.02):
+    sim = gridsph.Simulation(tiny_case(t_end), precision="grid")
     sim.run()
     return final_state(sim)
 
@@ -57,8 +57,10 @@ def test_resume_a_run_folder(tmp_path):
 
 
 def test_ctrl_c_raises_keyboard_interrupt_with_the_state_intact(tmp_path):
-    ref = uninterrupted()
-    sim = gridsph.Simulation(tiny_case(), precision="grid", out=tmp_path / "run")
+    # 0.3 s of simulated time: about 0.3 s of stepping on a 2020s core, so that the Ctrl-C after
+    # 0.05 s comes while it steps (the default 0.02 s of the tiny case ran in 0.03 s)
+    ref = uninterrupted(0.3)
+    sim = gridsph.Simulation(tiny_case(0.3), precision="grid", out=tmp_path / "run")
     # Ctrl-C as the terminal sends it, while the simulation steps (the GIL released).
     timer = threading.Timer(0.05, _thread.interrupt_main)
     timer.start()
