@@ -90,7 +90,7 @@ const KeyTable<SchemeSpec>& scheme_key_table() {
             "boundary particles (DBC, as DualSPHysics) with a density of their own from the continuity "
             "equation (at least rho0) and the pressure of the EOS; or mDBC (English et al. 2022), the "
             "density extrapolated from a ghost node mirrored into the fluid along each wall particle's "
-            "normal; under mpirun on the CPU backend (the CUDA backend: one process)",
+            "normal; every backend, under mpirun too",
             [](const SchemeSpec& s) { return ix(s.walls); },
             [](SchemeSpec& s, double v) { s.walls = as<WallKind>(v); }},
           K{"wall_slip", KeyKind::choice, {"free", "no_slip"}, {"free", "free"}, {},

@@ -718,63 +718,31 @@ class CpuSolver final : public SolverBase<P, D> {
     for (int d = 0; d < D; ++d) at = read_rows_at(grad_[d], sel.index.data(), sel.index.size(), in.bytes, at);
   }
 
-  // Dynamic walls next to a cut: their state as this process computed it (the owner's, for the
-  // neighbour's copies), in doubles (every Real and Vel round-trips), after their ids.
-  void select_walls(int axis, int layer, ParticleSelection& sel) const override {
-    const auto w = hp_.boundary_view();
-    std::vector<std::pair<std::array<int32_t, D + 1>, int32_t>> keys;  // (cells from the last axis, id): walls
-    for (int b = 0; b < w.n; ++b) {
-      const auto c = P::cell_of(P::template load<D>(w.x, w.cell, b), g_);
-      if (c[axis] != layer) continue;
-      std::array<int32_t, D + 1> key{};
-      for (int d = 0; d < D; ++d) key[size_t(d)] = c[D - 1 - d];
-      key[D] = int32_t(w.id[b]);  // an image and its original share an id, never a cell
-      keys.push_back({key, b});
-    }
-    std::sort(keys.begin(), keys.end());
-    sel.index.resize(keys.size());
-    for (size_t k = 0; k < keys.size(); ++k) sel.index[k] = keys[k].second;
-  }
+  // Dynamic walls next to a cut (HaloStore::pack_walls): their state as this process computed it
+  // (the owner's, for the neighbour's copies), in doubles (every Real and Vel round-trips).
   void pack_walls(const ParticleSelection& sel, PackedParticles& out) const override {
     const auto w = hp_.boundary_view();
     const size_t n = sel.index.size();
-    out.flags = 0;
-    out.count = n;
-    out.bytes.resize(n * (sizeof(uint32_t) + (3 + D) * sizeof(double)));
-    unsigned char* at = out.bytes.data();
-    auto put = [&](const void* v, size_t bytes) {
-      std::memcpy(at, v, bytes);
-      at += bytes;
-    };
-    for (int32_t b : sel.index) put(&w.id[b], sizeof(uint32_t));
-    for (int32_t b : sel.index) {
-      double v[3 + D] = {double(w.rho[b]), double(w.p[b]), double(wall_drho_[size_t(b)])};
-      for (int d = 0; d < D; ++d) v[3 + d] = double(w.v[d][b]);
-      put(v, sizeof v);
+    std::vector<double> v(n * this->kWallValues);
+    for (size_t k = 0; k < n; ++k) {
+      const int32_t b = sel.index[k];
+      v[k] = double(w.rho[b]);
+      v[n + k] = double(w.p[b]);
+      v[2 * n + k] = double(wall_drho_[size_t(b)]);
+      for (int d = 0; d < D; ++d) v[(3 + size_t(d)) * n + k] = double(w.v[d][b]);
     }
+    this->wall_message(sel, v, out);
   }
   void unpack_walls(const ParticleSelection& sel, const PackedParticles& in) override {
     const auto w = hp_.boundary_view();
+    const std::vector<double> v = this->wall_message_values(sel, in);
     const size_t n = sel.index.size();
-    if (in.count != n || in.bytes.size() != n * (sizeof(uint32_t) + (3 + D) * sizeof(double)))
-      throw std::runtime_error("halo exchange: a neighbour sent the state of another number of walls than this "
-                               "process holds next to the cut");
-    const unsigned char* at = in.bytes.data();
-    for (int32_t b : sel.index) {
-      uint32_t id;
-      std::memcpy(&id, at, sizeof id);
-      at += sizeof id;
-      if (id != w.id[b]) throw std::runtime_error("halo exchange: a neighbour's walls next to the cut are not this "
-                                                  "process's (their ids differ)");
-    }
-    for (int32_t b : sel.index) {
-      double v[3 + D];
-      std::memcpy(v, at, sizeof v);
-      at += sizeof v;
-      w.rho[b] = Real(v[0]);
-      w.p[b] = Real(v[1]);
-      wall_drho_[size_t(b)] = Real(v[2]);
-      for (int d = 0; d < D; ++d) w.v[d][b] = Vel(v[3 + d]);
+    for (size_t k = 0; k < n; ++k) {
+      const int32_t b = sel.index[k];
+      w.rho[b] = Real(v[k]);
+      w.p[b] = Real(v[n + k]);
+      wall_drho_[size_t(b)] = Real(v[2 * n + k]);
+      for (int d = 0; d < D; ++d) w.v[d][b] = Vel(v[(3 + size_t(d)) * n + k]);
     }
   }
 

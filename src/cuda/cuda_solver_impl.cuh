@@ -27,9 +27,9 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
-#include "case/input_error.hpp"
 #include "cuda/cuda_factories.hpp"
 #include "cuda/cuda_kernels.cuh"
 #include "cuda/device_buffer.cuh"
@@ -126,17 +126,6 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     if (verlet()) copy_to_old();  // the previous step's values start as the initial ones
     if (leapfrog_continuity() && hp_.nf() > 0)  // no drho/dt before the first step
       GRIDSPH_CUDA_CHECK(cudaMemsetAsync(rho_n_.data(), 0, hp_.nf() * sizeof(Real), stream));
-  }
-
-  // A decomposed run: dynamic walls need their state exchanged (HaloStore::pack_walls), which
-  // this backend does not do yet. Every process refuses alike, before the first step.
-  void attach_exchange(ParticleExchange* e) override {
-    if (e && dynamic_walls())
-      throw InputError("[scheme]", 0, "scheme.walls", phys_.walls == WallKind::dbc ? "\"dbc\"" : "\"mdbc\"",
-                       "dynamic walls on several processes run on the CPU backend only for now (the CUDA "
-                       "backend does not send a wall's state to the processes next to it); run with -b cpu, "
-                       "on one process, or with scheme.walls = \"repulsive\"");
-    Base::attach_exchange(e);
   }
 
   ~CudaSolver() override {
@@ -436,6 +425,8 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     if (ni > 0)
       launch("wall_images", wall_images_kernel<P, D>, blocks_for(ni, kBlock), kBlock, stream, b_.view(),
              wall_drho_.data(), static_cast<const int32_t*>(wall_images_dev_.data()), ni);
+    // A wall next to a neighbour's cells: its owner's state (computed from the fluid there).
+    if (this->exchange_) this->exchange_->refresh_walls(*this);
     walls_ready_ = true;
   }
   void advance_walls(const Real* rho_start, double dt) {
@@ -801,6 +792,58 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     }
     GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
   }
+  // Dynamic walls next to a cut (HaloStore::pack_walls): their state gathered on the device as
+  // doubles and sent through the host; the ids come from the host arrays (walls never move).
+  void pack_walls(const ParticleSelection& sel, PackedParticles& out) const override {
+    const int n = int(sel.index.size());
+    std::vector<double> v(size_t(n) * this->kWallValues);
+    if (n > 0) {
+      stage_wall_indices(sel);
+      size_t block = 0;
+      auto gather = [&](const auto* src) {
+        using T = std::remove_cv_t<std::remove_pointer_t<decltype(src)>>;
+        launch("pack_walls", gather_as_double_kernel<T>, blocks_for(n, kBlock), kBlock, stream, src,
+               wall_values_.data() + block++ * size_t(n), static_cast<const int32_t*>(wall_index_.data()), n);
+      };
+      gather(static_cast<const Real*>(b_.rho.data()));
+      gather(static_cast<const Real*>(b_.p.data()));
+      gather(static_cast<const Real*>(wall_drho_.data()));
+      for (int d = 0; d < D; ++d) gather(static_cast<const Vel*>(b_.v[d].data()));
+      GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(v.data(), wall_values_.data(), v.size() * sizeof(double),
+                                         cudaMemcpyDeviceToHost, stream));
+      GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+    }
+    this->wall_message(sel, v, out);
+  }
+  void unpack_walls(const ParticleSelection& sel, const PackedParticles& in) override {
+    const std::vector<double> v = this->wall_message_values(sel, in);
+    const int n = int(sel.index.size());
+    if (n == 0) return;
+    stage_wall_indices(sel);
+    GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(wall_values_.data(), v.data(), v.size() * sizeof(double), cudaMemcpyHostToDevice,
+                                       stream));
+    size_t block = 0;
+    auto scatter = [&](auto* dst) {
+      using T = std::remove_pointer_t<decltype(dst)>;
+      launch("unpack_walls", scatter_from_double_kernel<T>, blocks_for(n, kBlock), kBlock, stream,
+             static_cast<const double*>(wall_values_.data()) + block++ * size_t(n), dst,
+             static_cast<const int32_t*>(wall_index_.data()), n);
+    };
+    scatter(b_.rho.data());
+    scatter(b_.p.data());
+    scatter(wall_drho_.data());
+    for (int d = 0; d < D; ++d) scatter(b_.v[d].data());
+    GRIDSPH_CUDA_CHECK(cudaStreamSynchronize(stream));
+  }
+  // The selection's indices on the device, and room for its values.
+  void stage_wall_indices(const ParticleSelection& sel) const {
+    const size_t n = sel.index.size();
+    if (wall_index_.size() < n) wall_index_.resize(n);
+    if (wall_values_.size() < n * this->kWallValues) wall_values_.resize(n * this->kWallValues);
+    GRIDSPH_CUDA_CHECK(cudaMemcpyAsync(wall_index_.data(), sel.index.data(), n * sizeof(int32_t), cudaMemcpyHostToDevice,
+                                       stream));
+  }
+
   void unpack_derived(const ParticleSelection& sel, const PackedParticles& in) override {
     const int count = int(sel.index.size());
     if (!antuono() || count == 0) return;
@@ -842,6 +885,8 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   DeviceBuffer<Real> drho_, rho_n_, rho_tmp_;  // drho/dt; a symplectic step's start density, its reorder copy
   DeviceBuffer<Vel> v_n_[D], v_tmp_[D];        // and start velocity
   DeviceBuffer<Real> grad_[D];                 // Antuono's renormalised density gradient, per axis
+  mutable DeviceBuffer<int32_t> wall_index_;  // dynamic walls next to a cut: a selection, and its values in transit
+  mutable DeviceBuffer<double> wall_values_;
   DeviceBuffer<Real> wall_drho_, wall_rho_n_;  // dynamic walls: drho/dt; the density at a symplectic step's start
   bool walls_ready_ = false;                   // dynamic walls: their first density has been set
   // Measurements: the query's points, and the sums of its points, gates and parts (grown on demand, kept).

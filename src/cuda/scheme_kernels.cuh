@@ -160,5 +160,20 @@ __global__ void scatter_array_kernel(const T* __restrict__ src, T* __restrict__ 
   if (k < n) dst[idx[k]] = src[k];
 }
 
+// dst[k] = src[idx[k]] as a double, and the reverse: a wall's state in transit to a neighbour
+// (HaloStore::pack_walls; every Real and Vel round-trips through a double).
+template <class T>
+__global__ void gather_as_double_kernel(const T* __restrict__ src, double* __restrict__ dst,
+                                        const int32_t* __restrict__ idx, int n) {
+  const int k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k < n) dst[k] = double(src[idx[k]]);
+}
+template <class T>
+__global__ void scatter_from_double_kernel(const double* __restrict__ src, T* __restrict__ dst,
+                                           const int32_t* __restrict__ idx, int n) {
+  const int k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k < n) dst[idx[k]] = T(src[k]);
+}
+
 }  // namespace
 }  // namespace gridsph::cuda_detail

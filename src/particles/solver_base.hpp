@@ -14,6 +14,7 @@
 #include <type_traits>
 #include <istream>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 #include <memory>
 #include <ostream>
@@ -141,6 +142,7 @@ class SolverBase : public Solver, public HaloStore {
 
   // A decomposed run moved this process's block: the new cells, the boundary particles in them.
   void regrid(const SolverSetup& local) final {
+    pull(kSaved);                        // a device's walls' density (dynamic walls) to the host arrays
     const auto kept = wall_densities();  // in the old frame
     g_ = make_frame<D>(local);
     ncells_ = int(g_.cell_count());
@@ -268,6 +270,55 @@ class SolverBase : public Solver, public HaloStore {
   // Pairs (image, original) of the boundary particles in a halo cell beyond the end of a periodic
   // axis and the owned particle they are the image of (the same id), in image order: dynamic walls
   // copy the original's state to them (copy_wall_state). Empty without a periodic axis.
+  // ---- HaloStore: dynamic walls next to a cut (their state: the backend's pack_walls) ---------
+  // The walls whose cell on `axis` is `layer`, by their cells (from the last axis) and ids:
+  // positions and ids are the host arrays' on every backend (walls never move).
+  void select_walls(int axis, int layer, ParticleSelection& sel) const override {
+    const auto w = hp_.boundary_view();
+    std::vector<std::pair<std::array<int32_t, D + 1>, int32_t>> keys;
+    for (int b = 0; b < w.n; ++b) {
+      const auto c = P::cell_of(P::template load<D>(w.x, w.cell, b), g_);
+      if (c[axis] != layer) continue;
+      std::array<int32_t, D + 1> key{};
+      for (int d = 0; d < D; ++d) key[size_t(d)] = c[D - 1 - d];
+      key[D] = int32_t(w.id[b]);  // an image and its original share an id, never a cell
+      keys.push_back({key, b});
+    }
+    std::sort(keys.begin(), keys.end());
+    sel.index.resize(keys.size());
+    for (size_t k = 0; k < keys.size(); ++k) sel.index[k] = keys[k].second;
+  }
+  // A wall-state message: the selected walls' ids, then 3 + D blocks of as many doubles
+  // (density, pressure, drho/dt, velocity by component) that the backend gathered.
+  static constexpr size_t kWallValues = 3 + D;
+  void wall_message(const ParticleSelection& sel, const std::vector<double>& values, PackedParticles& out) const {
+    const auto w = hp_.boundary_view();
+    const size_t n = sel.index.size();
+    out.flags = 0;
+    out.count = n;
+    out.bytes.resize(n * sizeof(uint32_t) + values.size() * sizeof(double));
+    for (size_t k = 0; k < n; ++k) std::memcpy(out.bytes.data() + k * sizeof(uint32_t), &w.id[sel.index[k]], sizeof(uint32_t));
+    if (!values.empty()) std::memcpy(out.bytes.data() + n * sizeof(uint32_t), values.data(), values.size() * sizeof(double));
+  }
+  // The values of a received message, after checking that it holds the selected walls.
+  std::vector<double> wall_message_values(const ParticleSelection& sel, const PackedParticles& in) const {
+    const auto w = hp_.boundary_view();
+    const size_t n = sel.index.size();
+    if (in.count != n || in.bytes.size() != n * (sizeof(uint32_t) + kWallValues * sizeof(double)))
+      throw std::runtime_error("halo exchange: a neighbour sent the state of another number of walls than this "
+                               "process holds next to the cut");
+    for (size_t k = 0; k < n; ++k) {
+      uint32_t id;
+      std::memcpy(&id, in.bytes.data() + k * sizeof(uint32_t), sizeof id);
+      if (id != w.id[sel.index[k]])
+        throw std::runtime_error("halo exchange: a neighbour's walls next to the cut are not this process's (their "
+                                 "ids differ)");
+    }
+    std::vector<double> values(n * kWallValues);
+    if (n) std::memcpy(values.data(), in.bytes.data() + n * sizeof(uint32_t), values.size() * sizeof(double));
+    return values;
+  }
+
   // The walls' density by (global cell, id) (an image shares its original's id, never its
   // cell). A regrid (a moved cut) rebuilds the walls from the case, but dbc integrates their
   // density: a wall held before keeps it. One that comes in is a halo wall (a cut moves by at

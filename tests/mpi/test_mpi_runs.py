@@ -455,8 +455,7 @@ def test_dynamic_walls_agree_on_2_and_3_ranks():
     lies up to 2 cells beyond a wall), which the shelf makes necessary: with the exchange's one
     layer the 2-rank mdbc run left one process at the step after a cut moved next to the shelf.
     Bit-identical on 2 and 3 ranks through cut moves and migrations, the measures (wall forces)
-    too; a dbc run on 2 ranks resumes on 3; the CUDA backend, which does not send the walls'
-    state, refuses with exit 2."""
+    too; a dbc run on 2 ranks resumes on 3; and on 2 ranks of the emulated device against one."""
     case = os.path.join(TMP, "dam_break_shelf.toml")
     with open(os.path.join(SRC, "cases", "dam_break_2d.toml")) as f:
         text = f.read()
@@ -498,11 +497,16 @@ def test_dynamic_walls_agree_on_2_and_3_ranks():
     for n in names:
         assert filecmp.cmp(os.path.join(one, "measure", n), os.path.join(three, "measure", n), shallow=False), n
     if EMU and os.path.exists(EMU):
-        out = os.path.join(TMP, "dw_cuda_refused")
-        r = mpirun(2, ["run", "--out", out, "--quiet", "-b", "cuda", "--set", 'scheme.preset="modern"', "--set",
-                       'scheme.walls="dbc"'], EMU)
-        assert r.returncode == 2 and "scheme.walls" in r.stderr and "CPU backend" in r.stderr, (r.returncode,
-                                                                                              r.stderr[-2000:])
+        # The CUDA backend's own gather and scatter of the walls' state (the emulated device): 2
+        # ranks against one process of it (the exchange's layers are the same code as the CPU's).
+        for walls in ("dbc", "mdbc"):
+            cuda = [os.path.join(TMP, "dam_break_shelf.toml"), "-b", "cuda", "-p", "grid", "--set",
+                    "scheme.preset=modern", "--set", f'scheme.walls="{walls}"', "--max-steps", "300"]
+            one = run_case(0, os.path.join(TMP, f"dw_cuda1_{walls}"), cuda, EMU)
+            two = run_case(2, os.path.join(TMP, f"dw_cuda2_{walls}"), cuda, EMU)
+            same, rms = agreement(one, two, DX2D)
+            print(f"  {walls} walls on 2 ranks of the emulated device: bit-identical {same}, rms/dx {rms:.3g}")
+            assert same, f"{walls} walls on 2 ranks of the emulated device: rms/dx {rms:.3g}"
 
 
 MEASURES = """
