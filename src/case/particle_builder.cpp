@@ -272,19 +272,14 @@ SolverSetup build_setup(const CaseConfig& c, std::vector<GeometryPartReport>* pa
     if (parts) *parts = std::move(g.parts);
   }
   // A fluid box that overlaps a [[wall]] box (an obstacle standing in the water column) is
-  // clipped by it: no fluid inside the wall's solid, where the fluid's lattice, offset by dx/2
-  // from the wall's, would sit between its particles (more than dx/2 from each of them).
-  if (!c.walls.empty())
-    fluid.erase(std::remove_if(fluid.begin(), fluid.end(),
-                               [&](const Vec3d& p) {
-                                 for (const Box& w : c.walls) {
-                                   bool in = true;
-                                   for (int d = 0; d < D; ++d) in = in && p[d] >= w.min[d] && p[d] <= w.max[d];
-                                   if (in) return true;
-                                 }
-                                 return false;
-                               }),
-                fluid.end());
+  // clipped by it: no fluid inside the wall's solid (by the fill rule), where the fluid's lattice,
+  // offset by dx/2 from the wall's, would sit between its particles (more than dx/2 from each).
+  fluid.erase(std::remove_if(fluid.begin(), fluid.end(),
+                             [&](const Vec3d& p) {
+                               return std::any_of(c.walls.begin(), c.walls.end(),
+                                                  [&](const Box& w) { return inside(p, w, D); });
+                             }),
+              fluid.end());
   fluid = remove_near(fluid, boundary, D, 0.5 * dx);
   if (fluid.empty())
     throw InputError(c.source, 0, "fluid", "", "no fluid particle is left (every one lies within dx/2 of a wall)");

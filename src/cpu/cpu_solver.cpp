@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -11,8 +10,6 @@
 #include <limits>
 #include <ostream>
 #include <stdexcept>
-#include <cstring>
-#include <utility>
 
 #include "core/constants.hpp"
 #include "core/integrate.hpp"

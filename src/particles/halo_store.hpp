@@ -63,8 +63,8 @@ class HaloStore {
   // Dynamic walls (dbc, mdbc) carry a state each process computes for its copies of them: the
   // wall particles whose cell on `axis` is `layer`, ordered by their cells and ids (so the same
   // walls, held by two processes, come in the same order on both), their state packed with their
-  // ids, and the reverse, which checks the ids. A backend that does not exchange wall state
-  // refuses dynamic walls on several processes before a run starts.
+  // ids, and the reverse, which checks the ids. Both backends implement them (SolverBase
+  // selects; the default throws for a store that holds no walls' state).
   virtual void select_walls(int, int, ParticleSelection&) const { no_wall_state(); }
   virtual void pack_walls(const ParticleSelection&, PackedParticles&) const { no_wall_state(); }
   virtual void unpack_walls(const ParticleSelection&, const PackedParticles&) { no_wall_state(); }
