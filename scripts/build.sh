@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # Configures and builds gridsph in ./build (Release).
 #   bash scripts/build.sh            everything: the program, the tests (the emulated CUDA device's
-#                                    too) and the micro-benchmarks; the CUDA backend whenever nvcc
-#                                    is found (on PATH or in /usr/local/cuda/bin), so that it always
-#                                    compiles (scripts/test.sh, CI)
+#                                    too) and the micro-benchmarks (scripts/test.sh, CI); the CUDA
+#                                    backend where a CUDA device is present and nvcc is found
 #   bash scripts/build.sh --program  the gridsph program only (the quick start): no tests, no
-#                                    emulated device, no benchmarks; its CUDA backend only where
-#                                    a CUDA device is present (nvidia-smi lists a GPU) and nvcc is found
+#                                    emulated device, no benchmarks; its CUDA backend, as above,
+#                                    only where a CUDA device is present (nvidia-smi lists a GPU)
+#                                    and nvcc is found (on PATH or in /usr/local/cuda/bin)
+# Without a GPU the CUDA code still always compiles where nvcc is found: the test build registers
+# device.gpu_carry (tests/CMakeLists.txt), whose nvcc build of the CUDA backend for sm_90 is the
+# GPU machine's bundle. Building it a second time here, for a device nobody runs here, was 170
+# CPU seconds of every CI run.
 # GRIDSPH_CUDA=ON or OFF in the environment decides the CUDA backend in both. Other arguments go to cmake, e.g.
 # -DGRIDSPH_VIEW=OFF. Every option is passed each time, so the two kinds can share ./build: the
 # program's objects are the same in both and are not rebuilt when switching.
@@ -23,13 +27,12 @@ have_gpu=0
 command -v nvidia-smi >/dev/null 2>&1 && nvidia-smi -L 2>/dev/null | grep -q '^GPU ' && have_gpu=1
 cuda=${GRIDSPH_CUDA:-}
 if [ -z "$cuda" ]; then
-  if [ $program = 1 ]; then
-    cuda=OFF; [ $have_gpu = 1 ] && [ $have_nvcc = 1 ] && cuda=ON
-    if [ $have_gpu = 1 ] && [ $have_nvcc = 0 ]; then
-      echo "build: a CUDA device is present but nvcc is not found: building without the CUDA backend" >&2
-    fi
-  else
-    cuda=OFF; [ $have_nvcc = 1 ] && cuda=ON
+  cuda=OFF; [ $have_gpu = 1 ] && [ $have_nvcc = 1 ] && cuda=ON
+  if [ $have_gpu = 1 ] && [ $have_nvcc = 0 ]; then
+    echo "build: a CUDA device is present but nvcc is not found: building without the CUDA backend" >&2
+  fi
+  if [ $program = 0 ] && [ $have_gpu = 0 ] && [ $have_nvcc = 1 ]; then
+    echo "build: no CUDA device: the CUDA backend is compiled by the test device.gpu_carry (sm_90), not here" >&2
   fi
 fi
 if [ $program = 1 ]; then
@@ -41,8 +44,9 @@ else
   targets=()
 fi
 # The CUDA code's machine code: for this machine's GPU where there is one; where there is none
-# (CI), for sm_90 only (the H100/H200 that bench/cuda_bench.sh targets): that build is a compile
-# check nobody runs here, and each further architecture is one more nvcc pass over every .cu.
+# (GRIDSPH_CUDA=ON without a GPU), for sm_90 only (the H100/H200 that bench/cuda_bench.sh
+# targets): that build is a compile check nobody runs here, and each further architecture is one
+# more nvcc pass over every .cu.
 # GRIDSPH_CUDA_ARCH overrides it (e.g. "75-virtual;90-real", the CMake default, for a portable
 # build).
 arch=()

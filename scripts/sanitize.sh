@@ -45,6 +45,11 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # breaks, four modes on each backend, are of that kind), the emulated device's own tests (CudaEmu*), and the CPU backend's and the units' tests but the long
 # runs and the Python ones (they test the program's output, not memory safety). The nvcc compile
 # checks (CudaEmu*Nvcc) build nothing of ours with the sanitizers.
+# Of the emulated device's tests that run in each precision mode, only double and gridf: the
+# storage types are double and float, gridf adds the cell-index arrays of grid (whose velocity is
+# double, as double's), so single and grid add no memory access pattern the two do not have; they
+# were 255 of the subset's 907 CPU seconds. Every mode runs without the sanitizers in scripts/test.sh.
+modes='^emu\..*/Cuda_(single|grid)_'
 long='MartinMoyce|HydrostaticTankStaysAtRest|DamBreakThroughWallImpact|SchemeStillWater|DynamicWallsLeak|DynamicWallsStill|PeriodicFlows|StillWaterInAPeriodicChannel|MeasuresValidation|MeshTankLeak|MeshTank.FlowsLikeTheBoxTank'
 cd build-sanitize
-ctest --output-on-failure --timeout 600 -j "$(nproc)" -E "($long)|^py\.|Nvcc" "$@"
+ctest --output-on-failure --timeout 600 -j "$(nproc)" -E "($long)|^py\.|Nvcc|$modes" "$@"
