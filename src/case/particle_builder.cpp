@@ -353,6 +353,9 @@ SolverSetup build_setup(const CaseConfig& c, std::vector<GeometryPartReport>* pa
   p.time_step = sc.time_step;
   p.walls = sc.walls;
   p.wall_slip = sc.wall_slip;
+  p.shifting = sc.shifting;
+  p.shifting_coef = sc.shifting_coef;
+  p.shifting_surface = sc.shifting_surface;
   // A continuity density starts from the hydrostatic column (a summation density is computed
   // from the positions: fluid_rho stays empty, rho0).
   if (sc.density == DensityKind::continuity) {

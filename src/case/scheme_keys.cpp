@@ -98,6 +98,20 @@ const KeyTable<SchemeSpec>& scheme_key_table() {
             "velocity reversed (no slip: zero at the wall face, with viscosity against the walls)",
             [](const SchemeSpec& s) { return ix(s.wall_slip); },
             [](SchemeSpec& s, double v) { s.wall_slip = as<WallSlip>(v); }},
+          K{"shifting", KeyKind::choice, {"none", "fickian"}, {"none", "none"}, {},
+            "particle shifting after each step's drift: none, or Lind et al. (2012)'s Fickian shift "
+            "-A h v dt grad C (v the speed) down the particle concentration's gradient (not at the free surface)",
+            [](const SchemeSpec& s) { return ix(s.shifting); },
+            [](SchemeSpec& s, double v) { s.shifting = as<ShiftingKind>(v); }},
+          K{"shifting_coef", KeyKind::number, {}, {"2"}, above(0),
+            "A of the Fickian shift (Skillen et al. 2013 and DualSPHysics: 2)",
+            [](const SchemeSpec& s) { return s.shifting_coef; },
+            [](SchemeSpec& s, double v) { s.shifting_coef = v; }},
+          K{"shifting_surface", KeyKind::number, {}, {"0.75"}, KeyRange{0, false, 1},
+            "a particle whose divergence of position is below this times the dimension is at the free "
+            "surface and not shifted (DualSPHysics' ShiftTFS: 1.5 in 2D)",
+            [](const SchemeSpec& s) { return s.shifting_surface; },
+            [](SchemeSpec& s, double v) { s.shifting_surface = v; }},
       }};
   return t;
 }
@@ -142,6 +156,8 @@ std::string scheme_summary(const SchemeSpec& s) {
   out += ", " + name(6, int(s.integrator)) + ", " + name(8, int(s.time_step)) + " time step";
   if (s.walls != WallKind::repulsive) out += ", " + name(9, int(s.walls)) + " walls";
   if (s.walls == WallKind::mdbc) out += " (" + name(10, int(s.wall_slip)) + ")";
+  if (s.shifting != ShiftingKind::none)
+    out += ", " + name(11, int(s.shifting)) + " shifting" + fmt::format(" (A {:g})", s.shifting_coef);
   if (!is_paper_scheme(s) && s.preset == "paper") out = "paper with changes" + out.substr(5);
   return out;
 }
@@ -156,7 +172,8 @@ SchemePhysicsDefaults scheme_physics_defaults(const std::string& preset) {
 bool is_paper_scheme(const SchemeSpec& s) {
   const SchemeSpec p = scheme_preset("paper");
   return s.kernel == p.kernel && s.density == p.density && s.diffusion == p.diffusion &&
-         s.viscosity == p.viscosity && s.integrator == p.integrator && s.time_step == p.time_step && s.walls == p.walls;
+         s.viscosity == p.viscosity && s.integrator == p.integrator && s.time_step == p.time_step && s.walls == p.walls &&
+         s.shifting == p.shifting;
 }
 
 }  // namespace gridsph

@@ -39,12 +39,15 @@ struct PhysicsParams {
   TimeStepKind time_step = TimeStepKind::monaghan;
   WallKind walls = WallKind::repulsive;
   WallSlip wall_slip = WallSlip::free;  // mdbc
+  ShiftingKind shifting = ShiftingKind::none;
+  double shifting_coef = 2;      // A of the shift -A h |v| dt grad C
+  double shifting_surface = 0.75;  // div r below this times D: the free surface, not shifted
 
   // The paper's scheme exactly: what every backend runs with its tuned passes.
   bool paper_scheme() const {
     return kernel == KernelKind::cubic && density == DensityKind::summation && diffusion == DiffusionKind::none &&
            viscosity == ViscosityKind::artificial && integrator == IntegratorKind::leapfrog &&
-           time_step == TimeStepKind::monaghan && walls == WallKind::repulsive;
+           time_step == TimeStepKind::monaghan && walls == WallKind::repulsive && shifting == ShiftingKind::none;
   }
 };
 

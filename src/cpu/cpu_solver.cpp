@@ -21,8 +21,10 @@
 #include "core/policy_list.hpp"
 #include "cpu/half_stencil.hpp"
 #include "cpu/scheme_half.hpp"
+#include "cpu/shift_half.hpp"
 #include "core/physics/dynamic_walls.hpp"
 #include "core/physics/kernel_list.hpp"
+#include "core/physics/shifting.hpp"
 #include "model/precision_names.hpp"
 #include "particles/host_packing.hpp"
 #include "particles/solver_base.hpp"
@@ -132,6 +134,7 @@ class CpuSolver final : public SolverBase<P, D> {
   // rho and the density accumulators are zeroed in the same pass. The threads' shares of the
   // step (thread_partition.hpp) are set here, from the new cell table and the last step's times.
   void sort() override {
+    shift_fresh_ = false;  // the shift's sums are of the old order
     const auto f = hp_.fluid_view();
     const GridFrame<D> g = g_;
     const Real lo = this->rho_min_, hi = this->rho_max_;
@@ -306,6 +309,7 @@ class CpuSolver final : public SolverBase<P, D> {
   bool continuity() const { return phys_.density == DensityKind::continuity; }
   bool verlet() const { return !paper_ && phys_.integrator == IntegratorKind::verlet; }
   bool antuono() const { return continuity() && phys_.diffusion == DiffusionKind::antuono; }
+  bool shifting() const { return !paper_ && phys_.shifting != ShiftingKind::none; }
   bool dynamic_walls() const { return phys_.walls != WallKind::repulsive; }  // walls with a density to integrate (dbc, mdbc)
   bool leapfrog_continuity() const {
     return !paper_ && phys_.integrator == IntegratorKind::leapfrog && continuity();
@@ -459,7 +463,63 @@ class CpuSolver final : public SolverBase<P, D> {
       out.dt_min = std::min(out.dt_min, dt_share[size_t(t)]);
       out.non_finite += bad_share[size_t(t)];
     }
+    // The shift's sums at the positions of the step's last force evaluation (symplectic: the
+    // corrector's, at the half step).
+    if (shifting() && (phys_.integrator != IntegratorKind::symplectic || mid_step_)) shift_pass();
     return out;
+  }
+
+  // Particle shifting's grad C of every fluid particle (core/physics/shifting.hpp): one symmetric
+  // sweep into grad C and div r, then the free surface's particles zeroed.
+  void shift_pass() {
+    const auto f = hp_.fluid_view();
+    const auto b = hp_.boundary_view();
+    const size_t n = size_t(f.n);
+    cpu::ShiftSums<Real, D> sums;
+    for (int e = 0; e < D + 1 + D * D; ++e) {
+      shift_sum_[e].assign(n, Real(0));
+      shift_prev_[e].assign(n, Real(0));
+    }
+    for (int d = 0; d < D; ++d) sums.g[d] = {shift_sum_[d].data(), shift_prev_[d].data()};
+    sums.div = {shift_sum_[D].data(), shift_prev_[D].data()};
+    for (int e = 0; e < D * D; ++e) sums.gv[e] = {shift_sum_[D + 1 + e].data(), shift_prev_[D + 1 + e].data()};
+    for (auto& a : shift_g_) a.resize(n);
+    const auto terms = ShiftTerms<Real, D>::make(phys_);
+    const int32_t* const ws = wall_start();
+    with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
+      auto sweep = [&](int t) {
+        cpu::for_share_layers<D>(g_, fstart_.data(), ws, part_, t, [&](int i, const auto& rows) {
+          cpu::shift_half<P, decltype(kern), D>(i, rows, f, inv_rho_.data(), sums, b, g_, kern, terms);
+        });
+      };
+      auto finish = [&](int t) {
+        for (int i = part_.first(t); i < part_.first(t + 1); ++i) {
+          Real gv[D];
+          for (int d = 0; d < D; ++d) gv[d] = shift_sum_[d][size_t(i)] + shift_prev_[d][size_t(i)];
+          const auto gi = surface_masked<Real, D>(terms, gv, shift_sum_[D][size_t(i)] + shift_prev_[D][size_t(i)]);
+          for (int d = 0; d < D; ++d) shift_g_[d][size_t(i)] = gi[d];
+          for (int e = 0; e < D * D; ++e)
+            shift_g_[D + e][size_t(i)] = shift_sum_[D + 1 + e][size_t(i)] + shift_prev_[D + 1 + e][size_t(i)];
+        }
+      };
+      cpu::for_each_share(part_, sweep, finish);
+    });
+    shift_fresh_ = true;
+  }
+
+  // The shift after the step's drift (every integrator's last position update).
+  void shift_positions(double dt) {
+    if (!shifting()) return;
+    if (!shift_fresh_) throw std::logic_error("particle shifting: no concentration gradient of this step's order");
+    const auto f = hp_.fluid_view();
+    const GridFrame<D> g = g_;
+    ShiftArrays<Real, D> sa;
+    for (int d = 0; d < D; ++d) sa.d[d] = shift_g_[d].data();
+    for (int e = 0; e < D * D; ++e) sa.gv[e] = shift_g_[D + e].data();
+    const double coef_h = phys_.shifting_coef * phys_.h;
+    for_each_particle([&](int i) {
+      if (!f.ghost[i]) apply_shift<P, D>(i, f, sa, coef_h, dt, g);
+    });
   }
 
   // Dynamic walls (core/physics/dynamic_walls.hpp), each wall particle a gather of its own (any
@@ -561,6 +621,7 @@ class CpuSolver final : public SolverBase<P, D> {
           last[i] = drho[i];
         }
       });
+      shift_positions(dt);
       if (dynamic_walls()) advance_walls(hp_.boundary_view().rho, dt);  // forward Euler
       return;
     }
@@ -573,6 +634,7 @@ class CpuSolver final : public SolverBase<P, D> {
       for_each_particle([&](int i) {
         if (!f.ghost[i]) verlet_step<P, D>(i, f, vo, ro, drho, dt, euler, g);  // ghosts: dropped next step
       });
+      shift_positions(dt);
       if (dynamic_walls()) advance_walls(hp_.boundary_view().rho, dt);  // forward Euler
       ++verlet_count_;
       return;
@@ -605,6 +667,7 @@ class CpuSolver final : public SolverBase<P, D> {
     for_each_particle([&](int i) {
       if (!f.ghost[i]) symplectic_correct<P, D>(i, f, vn, rn, dr, dt, g);
     });
+    shift_positions(dt);
     if (dynamic_walls()) advance_walls(wall_rho_n_.data(), dt);
   }
 
@@ -774,6 +837,9 @@ class CpuSolver final : public SolverBase<P, D> {
   std::vector<Real> grad_[D];           // Antuono's renormalised density gradient, per axis
   std::vector<Real> gsum_[kSymmetricEntries<D> + D], gsum_prev_[kSymmetricEntries<D> + D];  // its M, g
   std::vector<Real> inv_rho_;           // 1 / rho of each fluid particle, this step
+  std::vector<Real> shift_g_[D + D * D];  // shifting: grad C per axis (0 at the free surface), grad v, this step
+  std::vector<Real> shift_sum_[D + 1 + D * D], shift_prev_[D + 1 + D * D];  // their sums: grad C, div r, grad v
+  bool shift_fresh_ = false;            // shift_g_ is of the particles' present order
   std::vector<Real> wall_pr_, wall_c_;  // p / rho^2 and sound speed of each wall particle, this step
   std::vector<Real> wall_drho_;         // dynamic walls: drho/dt of each wall particle
   std::vector<Real> wall_rho_n_;        // dynamic walls: the density at a symplectic step's start

@@ -264,6 +264,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       for (int d = 0; d < D; ++d) grow(v_n_[d]);
       for (auto* b : {&drho_, &rho_tmp_}) b->resize(cap);
       for (int d = 0; d < D; ++d) v_tmp_[d].resize(cap), grad_[d].resize(cap);
+      for (auto& b : shift_g_) b.resize(cap);
     }
     size_t sort_bytes = 0, min_bytes = 0, select_bytes = 0;
     GRIDSPH_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, sort_bytes, keys_.data(), keys_sorted_.data(),
@@ -285,6 +286,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   // Bin (the removed particles into the last bin), sort by (bin, id), record and drop the removed
   // ones, gather the kept ones into the new order, and the cell table.
   void sort() override {
+    shift_fresh_ = false;  // the shift's sums are of the old order
     const int n = n_;
     GRIDSPH_CUDA_CHECK(cudaMemsetAsync(flags_.data(), 0, sizeof(int), stream));  // lost = 0
     if (n > 0)
@@ -377,6 +379,13 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
         with_kernel<D, Real>(phys_.kernel, phys_.h, [&](auto kern) {
           launch("scheme_force", scheme_force_kernel<P, D, decltype(kern)>, blocks_for(n, kBlockPair), kBlockPair,
                  stream, fluid(), fc, b_.view(), bc, g_, kern, st_, drho_.data(), flags_.data() + 1, G);
+          // The shift's sums at the positions of the step's last force evaluation (symplectic:
+          // the corrector's, at the half step), as the CPU backend's.
+          if (shifting() && (phys_.integrator != IntegratorKind::symplectic || mid_step_)) {
+            launch("shift_sums", shift_sums_kernel<P, D, decltype(kern)>, blocks_for(n, kBlockPair), kBlockPair,
+                   stream, fluid(), fc, b_.view(), bc, g_, kern, ShiftTerms<Real, D>::make(phys_), shift_arrays());
+            shift_fresh_ = true;
+          }
         });
       }
       size_t bytes = temp_.size();
@@ -407,6 +416,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   bool continuity() const { return phys_.density == DensityKind::continuity; }
   bool verlet() const { return !paper_ && phys_.integrator == IntegratorKind::verlet; }
   bool antuono() const { return !paper_ && continuity() && phys_.diffusion == DiffusionKind::antuono; }
+  bool shifting() const { return !paper_ && phys_.shifting != ShiftingKind::none; }
   bool dynamic_walls() const { return phys_.walls != WallKind::repulsive; }  // walls with a density to integrate (dbc, mdbc)
 
   // Dynamic walls, as the CPU backend's wall_pass: the first density on a run's first evaluation,
@@ -450,6 +460,19 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   }
   bool leapfrog_continuity() const {
     return !paper_ && phys_.integrator == IntegratorKind::leapfrog && continuity();
+  }
+  // The shift after the step's drift (every integrator's last position update), as the CPU's.
+  void shift_positions(double dt) {
+    if (!shifting() || n_ == 0) return;
+    if (!shift_fresh_) throw std::logic_error("particle shifting: no concentration gradient of this step's order");
+    launch("shift", shift_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(), shift_arrays(),
+           phys_.shifting_coef * phys_.h, dt, g_);
+  }
+  ShiftArrays<Real, D> shift_arrays() {
+    ShiftArrays<Real, D> sa;
+    for (int d = 0; d < D; ++d) sa.d[d] = shift_g_[d].data();
+    for (int e = 0; e < D * D; ++e) sa.gv[e] = shift_g_[D + e].data();
+    return sa;
   }
   void copy_to_old() {
     const size_t n = size_t(n_);
@@ -523,6 +546,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       if (n_ > 0)
         launch("scheme_leapfrog", scheme_leapfrog_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
                static_cast<const Real*>(drho), rho_n_.data(), dt, g_);
+      shift_positions(dt);
       if (dynamic_walls()) advance_walls(b_.rho.data(), dt);  // forward Euler
       return;
     }
@@ -531,6 +555,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       if (n_ > 0)
         launch("verlet", verlet_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(), v_n(), rho_n_.data(),
                static_cast<const Real*>(drho), dt, euler, g_);
+      shift_positions(dt);
       if (dynamic_walls()) advance_walls(b_.rho.data(), dt);  // forward Euler
       ++verlet_count_;
       return;
@@ -552,6 +577,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
       launch("symplectic_correct", symplectic_correct_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(),
              v_n(), static_cast<const Real*>(rho_n_.data()), static_cast<const Real*>(continuity() ? drho_.data() : nullptr),
              dt, g_);
+    shift_positions(dt);
     if (dynamic_walls()) advance_walls(wall_rho_n_.data(), dt);
   }
 
@@ -885,6 +911,8 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
   DeviceBuffer<Real> drho_, rho_n_, rho_tmp_;  // drho/dt; a symplectic step's start density, its reorder copy
   DeviceBuffer<Vel> v_n_[D], v_tmp_[D];        // and start velocity
   DeviceBuffer<Real> grad_[D];                 // Antuono's renormalised density gradient, per axis
+  DeviceBuffer<Real> shift_g_[D + D * D];      // shifting: grad C per axis (0 at the free surface), grad v, this step
+  bool shift_fresh_ = false;                   // shift_g_ is of the particles' present order
   mutable DeviceBuffer<int32_t> wall_index_;  // dynamic walls next to a cut: a selection, and its values in transit
   mutable DeviceBuffer<double> wall_values_;
   DeviceBuffer<Real> wall_drho_, wall_rho_n_;  // dynamic walls: drho/dt; the density at a symplectic step's start

@@ -11,6 +11,7 @@
 #include "core/integrate.hpp"
 #include "core/physics/dynamic_walls.hpp"
 #include "core/physics/scheme_gather.hpp"
+#include "core/physics/shifting.hpp"
 #include "cuda/cuda_kernels.cuh"
 
 namespace gridsph::cuda_detail {
@@ -65,6 +66,24 @@ __global__ void __launch_bounds__(kBlockPair)
   if (i >= f.n) return;
   const auto Gi = gradient_of<P, D, K>(i, f, fc, g, kern, mass);
   for (int d = 0; d < D; ++d) G.d[d][i] = Gi[d];
+}
+
+// Particle shifting's grad C (zero at the free surface) and velocity gradient of every particle
+// (core/physics/shifting.hpp).
+template <class P, int D, class K>
+__global__ void __launch_bounds__(kBlockPair)
+    shift_sums_kernel(FluidView<P, D> f, CellTable fc, BoundaryView<P, D> b, CellTable bc, GridFrame<D> g, K kern,
+                      ShiftTerms<typename P::Real, D> k, ShiftArrays<typename P::Real, D> out) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < f.n) shift_sums_of<P, D, K>(i, f, fc, b, bc, g, kern, k, out);
+}
+
+// The shift after the step's drift.
+template <class P, int D>
+__global__ void shift_kernel(FluidView<P, D> f, ShiftArrays<typename P::Real, D> s, double coef_h, double dt,
+                             GridFrame<D> g) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < f.n && !f.ghost[i]) apply_shift<P, D>(i, f, s, coef_h, dt, g);  // ghosts: dropped next step
 }
 
 // Dynamic walls (core/physics/dynamic_walls.hpp): the first density (first), mDBC's density and

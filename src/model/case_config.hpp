@@ -88,6 +88,9 @@ struct SchemeSpec {
   TimeStepKind time_step = TimeStepKind::monaghan;
   WallKind walls = WallKind::repulsive;
   WallSlip wall_slip = WallSlip::free;
+  ShiftingKind shifting = ShiftingKind::none;
+  double shifting_coef = 2;
+  double shifting_surface = 0.75;
 };
 
 struct TimeSpec {

@@ -99,15 +99,17 @@ TEST(SchemeOptions, EveryOptionIsThreadCountIndependentAndResumesBitForBit) {
       "preset = \"modern\"\ndiffusion = \"antuono\"",
       "preset = \"modern\"\nviscosity = \"laminar\"\nnu = 1e-4",
       "preset = \"modern\"\ntime_step = \"monaghan\"",
-      "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",  // resumed between two Euler steps
-      "preset = \"modern\"\nintegrator = \"leapfrog\"",                  // continuity kicked with the velocity
+      // resumed between two Euler steps; particle shifting after Verlet's drift
+      "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7\nshifting = \"fickian\"",
+      // continuity kicked with the velocity; shifting after leapfrog's drift
+      "preset = \"modern\"\nintegrator = \"leapfrog\"\nshifting = \"fickian\"",
       "kernel = \"wendland_c2\"",                               // the paper's scheme with another kernel
       "kernel = \"quintic\"\nintegrator = \"symplectic\"",  // summation density, symplectic
       "preset = \"modern\"\ndensity = \"summation\"\ndiffusion = \"none\"",
       "preset = \"modern\"\nwalls = \"dbc\"",                                  // symplectic: the walls' midpoint rule
       "preset = \"modern\"\nwalls = \"dbc\"\nintegrator = \"verlet\"\nverlet_every = 7",  // forward Euler
       "walls = \"dbc\"",                                                     // the paper's scheme with dynamic walls
-      "preset = \"modern\"\nwalls = \"mdbc\"",
+      "preset = \"modern\"\nwalls = \"mdbc\"\nshifting = \"fickian\"",  // shifting after the corrector, mdbc walls in grad C
       "preset = \"modern\"\nwalls = \"mdbc\"\nwall_slip = \"no_slip\"\nviscosity = \"laminar\"\nnu = 1e-4",
   };
   for (size_t o = 0; o < options.size(); ++o) {
@@ -182,10 +184,10 @@ const std::vector<std::string>& cuda_options() {
       "preset = \"modern\"\ndiffusion = \"molteni\"",
       "preset = \"modern\"\ndiffusion = \"antuono\"",
       "preset = \"modern\"\nviscosity = \"laminar\"\nnu = 1e-4",
-      "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",
-      "preset = \"modern\"\nintegrator = \"leapfrog\"",
+      "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7\nshifting = \"fickian\"",
+      "preset = \"modern\"\nintegrator = \"leapfrog\"\nshifting = \"fickian\"",
       "kernel = \"wendland_c2\"",  // summation density, leapfrog
-      "preset = \"modern\"\nwalls = \"dbc\"",
+      "preset = \"modern\"\nwalls = \"dbc\"\nshifting = \"fickian\"",  // symplectic: the corrector's shift
       "walls = \"dbc\"",  // leapfrog, summation
       // mdbc's free slip differs from no slip in one line of mdbc_state_of (the CPU's lists take both)
       "preset = \"modern\"\nwalls = \"mdbc\"\nwall_slip = \"no_slip\"\nviscosity = \"laminar\"\nnu = 1e-4",
@@ -225,7 +227,7 @@ TEST_P(SchemeOnCuda, MatchesTheCpuUnderEveryOption) {
 // continuity density travels in the checkpoint), and a repeated run gives the same bits.
 TEST_P(SchemeOnCuda, ResumesBitForBit) {
   const Combo c = GetParam();
-  for (const char* scheme : {"preset = \"modern\"", "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",
+  for (const char* scheme : {"preset = \"modern\"\nshifting = \"fickian\"", "preset = \"modern\"\nintegrator = \"verlet\"\nverlet_every = 7",
                              "preset = \"modern\"\nintegrator = \"leapfrog\"", "preset = \"modern\"\nwalls = \"dbc\"",
                              "preset = \"modern\"\nwalls = \"mdbc\""}) {
   SCOPED_TRACE(scheme);

@@ -224,7 +224,7 @@ TEST(SchemeCase, SchemaKeysComeFromTheDescriptor) {
   ASSERT_EQ(s->keys.size(), keys.size());
   for (size_t i = 0; i < keys.size(); ++i) EXPECT_STREQ(s->keys[i], keys[i]);
   EXPECT_STREQ(s->keys[0], "preset");
-  EXPECT_EQ(keys.size(), 12u);
+  EXPECT_EQ(keys.size(), 15u);
 }
 
 TEST(SchemeCase, ReadmeHasTheGeneratedTable) {

@@ -333,7 +333,8 @@ def test_a_scheme_without_extra_state_agrees_on_3_ranks():
 # (which move with a particle that changes process at the half step). 1000 steps (0.03 - 0.04 s)
 # so that particles do change process, at the step's start and at its half.
 STATEFUL = [
-    ("modern", "grid", 3, ["--set", "scheme.preset=modern"]),
+    # with particle shifting: the owned particles move on after the corrector, from grad C over the halo
+    ("modern_shifting", "grid", 3, ["--set", "scheme.preset=modern", "--set", "scheme.shifting=fickian"]),
     ("verlet", "grid", 3, ["--set", "scheme.integrator=verlet", "--set", "scheme.density=continuity",
                            "--set", "scheme.diffusion=fourtakas"]),
     ("leapfrog_continuity", "single", 2, ["--set", "scheme.density=continuity", "--set", "scheme.diffusion=molteni"]),

@@ -14,8 +14,8 @@
 //     started with that velocity and the density of that pressure: its kinetic energy follows
 //     exp(-16 pi^2 t / Re) within 2 % over the first 0.05 s at dx = 1/50 (measured +1.2 %). Over a whole decay time
 //     (0.633 s) this scheme does not: the particles leave the lattice at the vortices' stagnation
-//     points and the energy then decays several times too fast (printed, docs/results.md); that
-//     needs particle shifting or a transport velocity, which gridsph does not have yet.
+//     points and the energy then decays several times too fast (printed, docs/results.md). With
+//     particle shifting (A = 30) it decays within 20 % (below): nearer, not within the 2 %.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -62,14 +62,14 @@ Flow taylor_green() {
           -16 * kPi * kPi * kNu};
 }
 
-SolverSetup periodic_box(int n, double h_factor, const Flow& flow) {
+SolverSetup periodic_box(int n, double h_factor, const Flow& flow, const std::string& scheme = "") {
   std::ostringstream t;
   t.precision(17);
   t << "[case]\nname = \"periodic_flow\"\ndimension = 2\n[domain]\nmin = [0, 0]\nmax = [1, 1]\nperiodic = [true, true]\n"
     << "[resolution]\ndx = " << 1.0 / n << "\nh_factor = " << h_factor << "\n[[fluid]]\nmin = [0, 0]\nmax = [1, 1]\n[physics]\n"
     << "gravity = [0, 0]\nc0 = " << kC0 << "\nclamp_negative_pressure = false\n[time]\nt_end = 1\n[scheme]\n"
     << "density = \"continuity\"\nviscosity = \"laminar\"\nnu = " << kNu << "\nkernel = \"wendland_c2\"\n"
-    << "integrator = \"symplectic\"\n";
+    << "integrator = \"symplectic\"\n" << scheme;
   SolverSetup s = build_setup(read_case_string(t.str(), "<periodic flow>"));
   const double B = kC0 * kC0 * kRho0 / kGamma;
   s.fluid_vel.assign(s.fluid_pos.size(), 0.0);
@@ -86,10 +86,11 @@ struct Decay {
   double rate = 0;  // fitted d ln(KE) / dt
   double l2 = 0;    // RMS |v - v_exact| at the end, relative to the exact RMS speed then
   double t = 0;
+  double linf = 0;  // max |v - v_exact| at the end, relative to U e^(-8 pi^2 t / Re), the exact peak speed then
 };
 
-Decay run_decay(int n, double h_factor, const Flow& flow, double t_end) {
-  auto solver = make_solver(periodic_box(n, h_factor, flow), "cpu", "grid");
+Decay run_decay(int n, double h_factor, const Flow& flow, double t_end, const std::string& scheme = "") {
+  auto solver = make_solver(periodic_box(n, h_factor, flow, scheme), "cpu", "grid");
   std::vector<double> ts, lnke;
   double t = 0, dt_prev = 0, next = 0;
   Snapshot snap;
@@ -121,14 +122,17 @@ Decay run_decay(int n, double h_factor, const Flow& flow, double t_end) {
   Decay d;
   d.rate = sxy / sxx;
   d.t = t;
-  double e2 = 0, s2 = 0;
+  double e2 = 0, s2 = 0, emax = 0;
   for (size_t k = 0; k < snap.n_fluid; ++k) {
     double u, v;
     flow.velocity(snap.pos[3 * k], snap.pos[3 * k + 1], t, u, v);
-    e2 += (snap.vel[3 * k] - u) * (snap.vel[3 * k] - u) + (snap.vel[3 * k + 1] - v) * (snap.vel[3 * k + 1] - v);
+    const double e = (snap.vel[3 * k] - u) * (snap.vel[3 * k] - u) + (snap.vel[3 * k + 1] - v) * (snap.vel[3 * k + 1] - v);
+    e2 += e;
+    emax = std::max(emax, e);
     s2 += u * u + v * v;
   }
   d.l2 = std::sqrt(e2 / s2);
+  d.linf = std::sqrt(emax) / (kU * std::exp(flow.ke_rate * t / 2));
   return d;
 }
 
@@ -161,6 +165,30 @@ TEST(PeriodicFlows, TaylorGreenVortexStartsAtTheAnalyticDecay) {
   std::printf("Taylor-Green Re 100, dx = 1/50, one decay time (%.3g s): KE decay rate %.5g (%+.1f %%), velocity L2 "
               "error %.3g\n",
               whole.t, whole.rate, 100 * (whole.rate / flow.ke_rate - 1), whole.l2);
+}
+
+// The same vortex with particle shifting (scheme.shifting = "fickian", core/physics/shifting.hpp,
+// A = 30) over one decay time, at dx = 1/25 and 1/50: the kinetic energy's decay rate, measured
+// +21.5 % and +15.3 % off -16 pi^2 / Re (+12.1 % at dx = 1/100, docs/results.md), gated within
+// 20 % at dx = 1/50, where without shifting it is +333 %; the velocity's L-infinity error
+// (measured 0.19, 0.11 of the peak speed) gated under 0.15, and its order printed. The issue's
+// 2 % at dx = 1/100 is not met. At the default A = 2 shifting barely helps here (+281 %): the
+// particles' disorder, not the shift, then takes the energy.
+TEST(PeriodicFlows, TaylorGreenVortexDecaysNearTheAnalyticRateWithShifting) {
+  const Flow flow = taylor_green();
+  const double t_decay = kRe / (16 * kPi * kPi);
+  std::vector<double> linf;
+  Decay finest;
+  for (int n : {25, 50}) {
+    finest = run_decay(n, 1.3, flow, t_decay, "shifting = \"fickian\"\nshifting_coef = 30\n");
+    linf.push_back(finest.linf);
+    std::printf("Taylor-Green Re 100 with shifting (A = 30), dx = 1/%d, one decay time (%.3g s): KE decay rate %.5g "
+                "(exact %.5g, %+.2f %%), velocity L2 error %.3g, L-inf error %.3g\n",
+                n, finest.t, finest.rate, flow.ke_rate, 100 * (finest.rate / flow.ke_rate - 1), finest.l2, finest.linf);
+  }
+  std::printf("Taylor-Green with shifting, L-inf order (1/25 -> 1/50): %.2f\n", std::log2(linf[0] / linf[1]));
+  EXPECT_NEAR(finest.rate / flow.ke_rate, 1.0, 0.20) << "the decay rate over one decay time at dx = 1/50";
+  EXPECT_LT(finest.linf, 0.15) << "the velocity's L-infinity error after one decay time at dx = 1/50";
 }
 
 // Plane Poiseuille flow: a channel H wide between no-slip mDBC walls ([[wall]] boxes below and
@@ -257,3 +285,4 @@ TEST(PeriodicFlows, PoiseuilleFlowBetweenNoSlipWalls) {
 }
 
 }  // namespace
+

@@ -30,5 +30,8 @@ enum class WallKind : int { repulsive, dbc, mdbc };
 // mDBC's wall velocity: the ghost node's, mirrored (free slip: tangential kept, normal reversed),
 // or reversed (no slip: zero at the wall face).
 enum class WallSlip : int { free, no_slip };
+// Particle shifting after each step's drift: none, or Lind et al. (2012)'s Fickian shift down the
+// particle concentration's gradient (core/physics/shifting.hpp).
+enum class ShiftingKind : int { none, fickian };
 
 }  // namespace gridsph
