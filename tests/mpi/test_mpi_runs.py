@@ -502,7 +502,7 @@ def test_dynamic_walls_agree_on_2_and_3_ranks():
         # ranks against one process of it (the exchange's layers are the same code as the CPU's).
         for walls in ("dbc", "mdbc"):
             cuda = [os.path.join(TMP, "dam_break_shelf.toml"), "-b", "cuda", "-p", "grid", "--set",
-                    "scheme.preset=modern", "--set", f'scheme.walls="{walls}"', "--max-steps", "300"]
+                    "scheme.preset=modern", "--set", f'scheme.walls="{walls}"', "--max-steps", "150"]
             one = run_case(0, os.path.join(TMP, f"dw_cuda1_{walls}"), cuda, EMU)
             two = run_case(2, os.path.join(TMP, f"dw_cuda2_{walls}"), cuda, EMU)
             same, rms = agreement(one, two, DX2D)

@@ -132,7 +132,18 @@ TEST_P(MartinMoyce, DamBreakFollowsTheExperiment) {
   check_against_experiment(GetParam(), {"physics.alpha=0.1", "physics.beta=0.0"}, "");
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, MartinMoyce, ::testing::ValuesIn(backend_combos(all_modes())), combo_name);
+// Every backend in every mode, but on the emulated device only the paper's two, grid and single
+// (each run is 25-38 s there): double and gridf are the same kernels on other types, checked
+// against the CPU step for step (CudaBackend.MatchesCpuAfter200Steps, every mode). A real GPU
+// runs all four.
+std::vector<Combo> martin_moyce_combos() {
+  if (!set_device_seed) return backend_combos(all_modes());  // set only in the emulated program
+  std::vector<Combo> out = cpu_combos(all_modes());
+  for (const Combo& c : cuda_combos({"grid", "single"})) out.push_back(c);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, MartinMoyce, ::testing::ValuesIn(martin_moyce_combos()), combo_name);
 
 // The modern scheme ([scheme] preset = "modern": Wendland C2, continuity density with Fourtakas'
 // diffusion, symplectic, alpha = 0.01 as DualSPHysics runs it), in double and in grid on the CPU.
