@@ -1,6 +1,7 @@
 #include "particles/layer_exchange.hpp"
 
 #include <stdexcept>
+#include <string>
 
 #include "core/particle_fields.hpp"
 
@@ -56,40 +57,43 @@ void LayerExchange::after_sort(HaloStore& s) {
       for (ParticleSelection& sel : *sels) s.remap(sel);
 }
 
-void LayerExchange::refresh_ghosts(HaloStore& s) {
-  const auto t0 = Clock::now();
+// The ghosts' layers again, the particles of each as sent when they were made: what pack(sel,
+// out) writes of a sent layer goes to the neighbour, and unpack(sel, in) writes what arrives into
+// the received layer's slots (the ghosts' refresh and the derived values are this loop with
+// another pair).
+template <class Pack, class Unpack>
+void LayerExchange::refresh_layers(int kind, const char* what, Pack&& pack, Unpack&& unpack) {
   for (int a = 0; a < b_.dim; ++a) {
     if (!has_neighbours(a)) continue;
     for (size_t k = 0; k < sent_lo_[a].size(); ++k) {
       PackedParticles down, up, from_lower, from_upper;
-      if (b_.lower[a] >= 0) s.pack(sent_lo_[a][k], kRefresh, down);
-      if (b_.upper[a] >= 0) s.pack(sent_hi_[a][k], kRefresh, up);
-      swap(a, 2, down, up, from_lower, from_upper);
+      if (b_.lower[a] >= 0) pack(sent_lo_[a][k], down);
+      if (b_.upper[a] >= 0) pack(sent_hi_[a][k], up);
+      swap(a, kind, down, up, from_lower, from_upper);
       if (from_lower.count != recv_lo_[a][k].index.size() || from_upper.count != recv_hi_[a][k].index.size())
-        throw std::runtime_error("halo exchange: a neighbour refreshed another number of ghosts than it sent");
-      s.unpack(recv_lo_[a][k], from_lower);
-      s.unpack(recv_hi_[a][k], from_upper);
+        throw std::runtime_error(std::string("halo exchange: a neighbour ") + what);
+      unpack(recv_lo_[a][k], from_lower);
+      unpack(recv_hi_[a][k], from_upper);
     }
   }
+}
+
+void LayerExchange::refresh_ghosts(HaloStore& s) {
+  const auto t0 = Clock::now();
+  refresh_layers(
+      2, "refreshed another number of ghosts than it sent",
+      [&](const ParticleSelection& sel, PackedParticles& out) { s.pack(sel, kRefresh, out); },
+      [&](const ParticleSelection& sel, const PackedParticles& in) { s.unpack(sel, in); });
   s.ghosts_refreshed();
   stats_.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 void LayerExchange::refresh_derived(HaloStore& s) {
   const auto t0 = Clock::now();
-  for (int a = 0; a < b_.dim; ++a) {
-    if (!has_neighbours(a)) continue;
-    for (size_t k = 0; k < sent_lo_[a].size(); ++k) {
-      PackedParticles down, up, from_lower, from_upper;
-      if (b_.lower[a] >= 0) s.pack_derived(sent_lo_[a][k], down);
-      if (b_.upper[a] >= 0) s.pack_derived(sent_hi_[a][k], up);
-      swap(a, 3, down, up, from_lower, from_upper);
-      if (from_lower.count != recv_lo_[a][k].index.size() || from_upper.count != recv_hi_[a][k].index.size())
-        throw std::runtime_error("halo exchange: a neighbour sent derived values of another number of ghosts");
-      s.unpack_derived(recv_lo_[a][k], from_lower);
-      s.unpack_derived(recv_hi_[a][k], from_upper);
-    }
-  }
+  refresh_layers(
+      3, "sent derived values of another number of ghosts",
+      [&](const ParticleSelection& sel, PackedParticles& out) { s.pack_derived(sel, out); },
+      [&](const ParticleSelection& sel, const PackedParticles& in) { s.unpack_derived(sel, in); });
   stats_.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
 }
 

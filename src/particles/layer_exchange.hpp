@@ -62,6 +62,10 @@ class LayerExchange : public ParticleExchange {
 
  private:
   bool has_neighbours(int a) const { return b_.lower[a] >= 0 || b_.upper[a] >= 0; }
+  // Every axis' ghost layers once more: pack(sent selection, out) to each neighbour, unpack(received
+  // selection, in) from each; `kind` as swap's, `what` ends the error of a count that differs.
+  template <class Pack, class Unpack>
+  void refresh_layers(int kind, const char* what, Pack&& pack, Unpack&& unpack);
   // Particles that came across the wrap of a periodic axis, moved to this end's side of it.
   void across_wrap(HaloStore& s, int axis, PackedParticles& from_lower, PackedParticles& from_upper) const;
 
