@@ -516,7 +516,7 @@ class CpuSolver final : public SolverBase<P, D> {
     ShiftArrays<Real, D> sa;
     for (int d = 0; d < D; ++d) sa.d[d] = shift_g_[d].data();
     for (int e = 0; e < D * D; ++e) sa.gv[e] = shift_g_[D + e].data();
-    const double coef_h = phys_.shifting_coef * phys_.h;
+    const double coef_h = ShiftTerms<Real, D>::make(phys_).coef_h;
     for_each_particle([&](int i) {
       if (!f.ghost[i]) apply_shift<P, D>(i, f, sa, coef_h, dt, g);
     });

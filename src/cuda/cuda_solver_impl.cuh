@@ -466,7 +466,7 @@ class CudaSolver final : private CudaRuntime, public SolverBase<P, D> {
     if (!shifting() || n_ == 0) return;
     if (!shift_fresh_) throw std::logic_error("particle shifting: no concentration gradient of this step's order");
     launch("shift", shift_kernel<P, D>, blocks_for(n_, kBlock), kBlock, stream, fluid(), shift_arrays(),
-           phys_.shifting_coef * phys_.h, dt, g_);
+           ShiftTerms<Real, D>::make(phys_).coef_h, dt, g_);
   }
   ShiftArrays<Real, D> shift_arrays() {
     ShiftArrays<Real, D> sa;

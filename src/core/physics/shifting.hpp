@@ -33,9 +33,8 @@
 
 namespace gridsph {
 
-// grad C per particle, one array per axis (d[0] null: no shifting in this run), zero where the
-// particle is at the free surface, and the velocity gradient dv_a/dx_b in gv[a * D + b]. By value
-// into a CUDA kernel.
+// grad C per particle, one array per axis, zero where the particle is at the free surface, and the
+// velocity gradient dv_a/dx_b in gv[a * D + b]. By value into a CUDA kernel.
 template <class Real, int D>
 struct ShiftArrays {
   Real* d[D] = {};
@@ -47,7 +46,7 @@ struct ShiftTerms {
   T mass;        // m
   T wall_vol;    // a wall particle's volume m / rho0
   T surface;     // div r below this (shifting_surface * D): the free surface, not shifted
-  double coef_h; // A h [m]: the shift is -A h |v| dt grad C
+  double coef_h; // A h [m]: the shift is -A h |v| dt grad C (apply_shift; both backends take it from here)
   static ShiftTerms make(const PhysicsParams& p) {
     ShiftTerms s;
     s.mass = T(p.mass);
